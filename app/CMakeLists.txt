@@ -1,0 +1,8 @@
+# The command-line tool: ties xml/ (models), sim/ (integration), plot/ (figures) together.
+file(GLOB DRILLBOND_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM DRILLBOND_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+add_library(drillbond_app STATIC ${DRILLBOND_APP_SOURCES})
+target_include_directories(drillbond_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(drillbond_app PUBLIC drillbond_xml drillbond_sim drillbond_plot CLI11::CLI11 Threads::Threads)
+add_executable(drillbond main.cc)
+target_link_libraries(drillbond PRIVATE drillbond_app)

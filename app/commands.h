@@ -1,0 +1,23 @@
+#pragma once
+// Sub-commands of the drillbond CLI. Each add_* registers its options and callback on the app.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+
+namespace drillbond::app {
+
+// Exit codes (docs/cli.md): 0 ok, 1 bad model or input, 2 bad command line, 3 run failed
+// numerically (partial results kept), 130 interrupted (partial results kept).
+enum ExitCode { kOk = 0, kModelError = 1, kUsage = 2, kRunFailed = 3, kInterrupted = 130 };
+
+std::atomic<bool>& interrupt_flag();
+void install_signal_handlers();
+
+void add_simulate_command(CLI::App& app, int& exit_code);
+void add_inspect_commands(CLI::App& app, int& exit_code);  // equations, modes, dot, components, integrators
+void add_sweep_commands(CLI::App& app, int& exit_code);    // sweep, merge
+
+// "NAME=VALUE" pairs from --set; throws CLI::ValidationError.
+std::map<std::string, double> parse_sets(const std::vector<std::string>& sets);
+
+}  // namespace drillbond::app

@@ -1,0 +1,17 @@
+#pragma once
+// Turns the model's <plot> declarations and run results into SVG/PNG files (plot/ library).
+#include <string>
+#include <vector>
+
+#include "app/run.h"
+
+namespace drillbond::app {
+
+// Plots without cases="all": one file per plot in the run's folder. Returns the files written.
+std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunReport& run, const std::string& dir,
+                                         std::vector<std::string>& warnings);
+// Plots with cases="all": every case overlaid, one file in `dir`.
+std::vector<std::string> write_overlay_plots(const xml::ModelSpec& spec, const std::vector<RunReport>& runs,
+                                             const std::string& dir, std::vector<std::string>& warnings);
+
+}  // namespace drillbond::app

@@ -1,0 +1,197 @@
+#include "graph/law.h"
+
+#include <muParser.h>
+
+#include <cmath>
+#include <deque>
+#include <sstream>
+#include <stdexcept>
+
+namespace drillbond {
+
+namespace {
+
+// Adaptive Simpson on [a, b]; the integrand is smooth except at contact kinks, which the
+// subdivision finds. Only used off the hot path (energy audit at output times).
+template <class F>
+double adaptive_simpson(const F& f, double a, double b, double fa, double fm, double fb, double whole,
+                        double tol, int depth) {
+  const double m = 0.5 * (a + b);
+  const double lm = 0.5 * (a + m), rm = 0.5 * (m + b);
+  const double flm = f(lm), frm = f(rm);
+  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+  const double right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+  const double delta = left + right - whole;
+  if (depth <= 0 || std::fabs(delta) <= 15.0 * tol) return left + right + delta / 15.0;
+  return adaptive_simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) +
+         adaptive_simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1);
+}
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+double fn_sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
+double fn_pos(double x) { return x > 0 ? x : 0.0; }
+double fn_step(double x) { return x > 0 ? 1.0 : 0.0; }
+double fn_clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+const char* kNameChars = "0123456789_abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ.";
+
+void configure(mu::Parser& p) {
+  p.DefineNameChars(kNameChars);
+  p.DefineConst("pi", 3.14159265358979323846);
+  p.DefineFun("pos", fn_pos);
+  p.DefineFun("step", fn_step);
+  p.DefineFun("clamp", fn_clamp);
+  try {
+    p.DefineFun("sign", fn_sign);
+  } catch (const mu::Parser::exception_type&) {
+    // muParser builds sign() in; keep its definition.
+  }
+}
+
+double* collect_variable(const char* name, void* user);
+
+struct Collector {
+  std::deque<double> storage;
+  std::vector<std::string> names;
+};
+
+double* collect_variable(const char* name, void* user) {
+  auto* c = static_cast<Collector*>(user);
+  c->names.emplace_back(name);
+  c->storage.push_back(0.0);
+  return &c->storage.back();
+}
+
+}  // namespace
+
+double Law::stored_energy(const double* in, const LawContext& ctx) const {
+  const std::size_t n = inputs();
+  if (n == 0 || outputs() != n) return 0.0;
+  std::vector<double> point(n), out(n);
+  auto power_along = [&](double s) {
+    for (std::size_t i = 0; i < n; ++i) point[i] = s * in[i];
+    evaluate(point.data(), out.data(), ctx);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += out[i] * in[i];
+    return sum;
+  };
+  const double fa = power_along(0.0), fm = power_along(0.5), fb = power_along(1.0);
+  const double whole = (fa + 4.0 * fm + fb) / 6.0;
+  const double scale = std::fabs(whole) + std::fabs(fb) + 1e-300;
+  return adaptive_simpson(power_along, 0.0, 1.0, fa, fm, fb, whole, 1e-11 * scale, 40);
+}
+
+LinearLaw::LinearLaw(double gain, bool print_as_division) : Law(1, 1), gain_(gain), divide_(print_as_division) {}
+
+std::string LinearLaw::describe(const std::vector<std::string>& names) const {
+  const std::string x = names.empty() ? "x" : names[0];
+  if (divide_ && gain_ != 0.0) return x + " / " + format_number(1.0 / gain_);
+  return format_number(gain_) + " * " + x;
+}
+
+std::string ConstantLaw::describe(const std::vector<std::string>&) const { return format_number(value_); }
+
+struct ExpressionLaw::Impl {
+  mu::Parser parser;
+  Collector collector;
+  std::vector<double*> input_slots;  // where evaluate() writes each input
+  double* time_slot = nullptr;
+  std::vector<double*> state_slots;  // one per free name
+};
+
+ExpressionLaw::ExpressionLaw(std::string expression, std::vector<std::string> input_names,
+                             const std::map<std::string, double>& parameters)
+    : Law(input_names.size(), 1), impl_(std::make_unique<Impl>()), expression_(std::move(expression)),
+      input_names_(std::move(input_names)) {
+  auto& p = impl_->parser;
+  try {
+    configure(p);
+    for (const auto& [name, value] : parameters) p.DefineConst(name, value);
+    p.SetVarFactory(collect_variable, &impl_->collector);
+    p.SetExpr(expression_);
+    p.Eval();  // parses, creating variables through the factory
+  } catch (const mu::Parser::exception_type& e) {
+    throw std::invalid_argument("in expression \"" + expression_ + "\": " + e.GetMsg());
+  }
+  const auto& names = impl_->collector.names;
+  impl_->input_slots.assign(input_names_.size(), nullptr);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    double* slot = &impl_->collector.storage[k];
+    bool matched = false;
+    for (std::size_t i = 0; i < input_names_.size(); ++i) {
+      if (names[k] == input_names_[i]) { impl_->input_slots[i] = slot; matched = true; }
+    }
+    if (matched) continue;
+    if (names[k] == "t") { impl_->time_slot = slot; uses_time_ = true; continue; }
+    free_names_.push_back(names[k]);
+    impl_->state_slots.push_back(slot);
+  }
+  int n_results = 0;
+  p.Eval(n_results);
+  if (n_results < 1) throw std::invalid_argument("expression \"" + expression_ + "\" yields no value");
+}
+
+ExpressionLaw::~ExpressionLaw() = default;
+
+void ExpressionLaw::bind(const StateResolver& states) {
+  state_refs_.clear();
+  for (const auto& name : free_names_) {
+    auto idx = states.find_state(name);
+    if (!idx) {
+      std::string known;
+      for (const auto& s : states.state_names()) known += (known.empty() ? "" : ", ") + s;
+      throw std::invalid_argument("unknown name '" + name + "' in expression \"" + expression_ +
+                                  "\"; an expression may use " +
+                                  (input_names_.empty() ? std::string() : "its input '" + input_names_[0] + "', ") +
+                                  "'t', parameters and states (" + (known.empty() ? "none" : known) + ")");
+    }
+    state_refs_.push_back(*idx);
+  }
+}
+
+void ExpressionLaw::evaluate(const double* in, double* out, const LawContext& ctx) const {
+  for (std::size_t i = 0; i < impl_->input_slots.size(); ++i)
+    if (impl_->input_slots[i]) *impl_->input_slots[i] = in[i];
+  if (impl_->time_slot) *impl_->time_slot = ctx.t;
+  for (std::size_t k = 0; k < state_refs_.size(); ++k) *impl_->state_slots[k] = ctx.x[state_refs_[k]];
+  out[0] = impl_->parser.Eval();
+}
+
+std::string ExpressionLaw::describe(const std::vector<std::string>& names) const {
+  // Print the user's formula and say which bond variable stands for the input name.
+  std::string s = expression_;
+  for (std::size_t i = 0; i < input_names_.size() && i < names.size(); ++i)
+    s += "  [" + input_names_[i] + " = " + names[i] + "]";
+  return s;
+}
+
+void check_expression(const std::string& expression, const std::vector<std::string>& allowed_names,
+                      const std::map<std::string, double>& parameters) {
+  ExpressionLaw law(expression, {}, parameters);
+  for (const auto& n : law.free_names()) {
+    bool ok = n == "t";
+    for (const auto& a : allowed_names) ok = ok || a == n;
+    if (!ok) throw std::invalid_argument("unknown name '" + n + "' in expression \"" + expression + "\"");
+  }
+}
+
+double evaluate_constant_expression(const std::string& expression, const std::map<std::string, double>& parameters) {
+  ExpressionLaw law(expression, {}, parameters);
+  if (!law.free_names().empty() || law.depends_on_time()) {
+    const std::string name = law.free_names().empty() ? std::string("t") : law.free_names().front();
+    throw std::invalid_argument("unknown name '" + name + "' in \"" + expression +
+                                "\" (a number here may use parameters only)");
+  }
+  double v = 0.0;
+  law.evaluate(nullptr, &v, LawContext{});
+  if (!std::isfinite(v)) throw std::invalid_argument("\"" + expression + "\" does not evaluate to a finite number");
+  return v;
+}
+
+}  // namespace drillbond

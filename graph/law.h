@@ -1,0 +1,131 @@
+#pragma once
+// Constitutive laws: the maps an element applies to its input variables. A law maps n_in inputs to
+// n_out outputs (a one-port C: q -> e; a source: nothing -> value; a C-field: q[n] -> e[n]).
+// Laws are evaluated on the hot path: evaluate() must not allocate.
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace drillbond {
+
+// What a law may read besides its inputs: time and the full state vector.
+struct LawContext {
+  double t = 0.0;
+  const double* x = nullptr;
+};
+
+// Lets a law that names states ("C1.state") find their index in x when the model is compiled.
+class StateResolver {
+ public:
+  virtual ~StateResolver() = default;
+  // Index of the named state, or nullopt. Names: "ID.state" (one-port storage), "ID.state1".. (fields).
+  virtual std::optional<std::size_t> find_state(const std::string& name) const = 0;
+  virtual std::vector<std::string> state_names() const = 0;
+};
+
+class Law {
+ public:
+  Law(std::size_t n_in, std::size_t n_out) : n_in_(n_in), n_out_(n_out) {}
+  virtual ~Law() = default;
+
+  std::size_t inputs() const { return n_in_; }
+  std::size_t outputs() const { return n_out_; }
+
+  virtual void evaluate(const double* in, double* out, const LawContext& ctx) const = 0;
+
+  // Called once at compile time. Throws std::invalid_argument naming what it cannot resolve.
+  virtual void bind(const StateResolver& /*states*/) {}
+
+  // out = gain * in for a one-input one-output law that is linear with a constant gain.
+  virtual std::optional<double> linear_gain() const { return std::nullopt; }
+  virtual bool depends_on_time() const { return false; }
+  virtual bool depends_on_state() const { return false; }
+
+  // Energy stored by a storage law at the given inputs (displacements or momenta), with zero at
+  // zero input: the line integral of out . d(in) along the straight path from 0 (a conservative
+  // field gives the same value along any path). The default integrates numerically; laws with a
+  // closed form override it.
+  virtual double stored_energy(const double* in, const LawContext& ctx) const;
+
+  // Switching functions whose sign changes the integrator localises (contact onset/release).
+  virtual std::size_t event_count() const { return 0; }
+  virtual void event_functions(const double* /*in*/, double* /*g*/, const LawContext& /*ctx*/) const {}
+
+  // A formula a reader can check, with the given input names ("q_C1 / 0.5").
+  virtual std::string describe(const std::vector<std::string>& input_names) const = 0;
+
+ private:
+  std::size_t n_in_, n_out_;
+};
+
+using LawPtr = std::shared_ptr<Law>;
+
+// out = gain * in. `display` is how to print it: "x/C" reads better than "2*x" for a compliance.
+class LinearLaw final : public Law {
+ public:
+  explicit LinearLaw(double gain, bool print_as_division = false);
+  void evaluate(const double* in, double* out, const LawContext&) const override { out[0] = gain_ * in[0]; }
+  std::optional<double> linear_gain() const override { return gain_; }
+  double stored_energy(const double* in, const LawContext&) const override { return 0.5 * gain_ * in[0] * in[0]; }
+  std::string describe(const std::vector<std::string>& input_names) const override;
+
+ private:
+  double gain_;
+  bool divide_;
+};
+
+// A source value or ratio that is a constant.
+class ConstantLaw final : public Law {
+ public:
+  explicit ConstantLaw(double value) : Law(0, 1), value_(value) {}
+  void evaluate(const double*, double* out, const LawContext&) const override { out[0] = value_; }
+  double value() const { return value_; }
+  std::string describe(const std::vector<std::string>&) const override;
+
+ private:
+  double value_;
+};
+
+// A law written by the user as a muParser expression of its inputs, of time `t`, of named states
+// ("C1.state") and of model parameters (bound as constants). Functions beyond muParser's own:
+// sign(x), pos(x) = max(x, 0), step(x) = x > 0 ? 1 : 0, clamp(x, lo, hi).
+class ExpressionLaw final : public Law {
+ public:
+  // `input_names`: the names the expression uses for its inputs ("q", "p", "f", "e"; empty for a
+  // source). Throws std::invalid_argument with muParser's message on a syntax error.
+  ExpressionLaw(std::string expression, std::vector<std::string> input_names,
+                const std::map<std::string, double>& parameters);
+  ~ExpressionLaw() override;
+
+  void evaluate(const double* in, double* out, const LawContext& ctx) const override;
+  void bind(const StateResolver& states) override;
+  bool depends_on_time() const override { return uses_time_; }
+  bool depends_on_state() const override { return !state_refs_.empty(); }
+  std::string describe(const std::vector<std::string>& input_names) const override;
+  const std::string& expression() const { return expression_; }
+
+  // Names the expression uses that are neither inputs, `t`, nor parameters: to be resolved as states.
+  const std::vector<std::string>& free_names() const { return free_names_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string expression_;
+  std::vector<std::string> input_names_;
+  std::vector<std::string> free_names_;
+  bool uses_time_ = false;
+  std::vector<std::size_t> state_refs_;  // index into x for each free name, after bind()
+};
+
+// Checks an expression's syntax and names without building a law (for loaders).
+void check_expression(const std::string& expression, const std::vector<std::string>& allowed_names,
+                      const std::map<std::string, double>& parameters);
+
+// Evaluates a parameter expression that may use other parameters only. Throws std::invalid_argument.
+double evaluate_constant_expression(const std::string& expression, const std::map<std::string, double>& parameters);
+
+}  // namespace drillbond

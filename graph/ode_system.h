@@ -1,0 +1,35 @@
+#pragma once
+// The contract between a compiled model and the integrators: an explicit ODE x' = f(t, x) with
+// optional event (switching) functions whose sign changes the integrator must localise.
+// sim/ depends only on this header from graph/, never on how the equations were derived.
+#include <cstddef>
+#include <string>
+
+namespace drillbond {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  virtual std::size_t state_size() const = 0;
+  // Initial state x(0), written into x[0..state_size()).
+  virtual void initial_state(double* x) const = 0;
+  // x' = f(t, x). Must not allocate; may use internal scratch space (hence non-const).
+  virtual void derivatives(double t, const double* x, double* xdot) = 0;
+
+  // Switching functions g_k(t, x) whose zero crossings (contact onset/release) must be localised.
+  virtual std::size_t event_count() const { return 0; }
+  virtual void event_functions(double /*t*/, const double* /*x*/, double* /*g*/) {}
+
+  // Optional analytic Jacobian df/dx at (t, x), row-major n x n into J. Return false when not available
+  // (callers then use finite differences).
+  virtual bool analytic_jacobian(double /*t*/, const double* /*x*/, double* /*J*/) { return false; }
+
+  // Human-readable names for diagnostics ("q_C1", "p_L"). Index < state_size().
+  virtual std::string state_name(std::size_t index) const { return "x[" + std::to_string(index) + "]"; }
+  // States that are pure bookkeeping (energy-audit quadratures): integrators may leave them out
+  // of error control. Default: none.
+  virtual bool is_quadrature_state(std::size_t /*index*/) const { return false; }
+};
+
+}  // namespace drillbond

@@ -1,0 +1,1 @@
+drillbond_test(xml_tests SOURCES model_file_test.cc LIBS drillbond_xml drillbond_sim)

@@ -1,0 +1,39 @@
+#include "xml/field_law.h"
+
+namespace drillbond::xml {
+
+FieldExpressionLaw::FieldExpressionLaw(const std::vector<std::string>& expressions, const std::string& prefix,
+                                       const std::map<std::string, double>& parameters)
+    : Law(expressions.size(), expressions.size()), prefix_(prefix) {
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < expressions.size(); ++k) names.push_back(prefix + std::to_string(k + 1));
+  for (const auto& e : expressions) parts_.push_back(std::make_unique<ExpressionLaw>(e, names, parameters));
+}
+
+void FieldExpressionLaw::evaluate(const double* in, double* out, const LawContext& ctx) const {
+  for (std::size_t k = 0; k < parts_.size(); ++k) parts_[k]->evaluate(in, out + k, ctx);
+}
+
+void FieldExpressionLaw::bind(const StateResolver& states) {
+  for (auto& p : parts_) p->bind(states);
+}
+
+bool FieldExpressionLaw::depends_on_time() const {
+  for (const auto& p : parts_) if (p->depends_on_time()) return true;
+  return false;
+}
+
+bool FieldExpressionLaw::depends_on_state() const {
+  for (const auto& p : parts_) if (p->depends_on_state()) return true;
+  return false;
+}
+
+std::string FieldExpressionLaw::describe(const std::vector<std::string>& input_names) const {
+  std::string s = "(";
+  for (std::size_t k = 0; k < parts_.size(); ++k) s += (k ? "; " : "") + parts_[k]->expression();
+  s += ")";
+  for (std::size_t k = 0; k < input_names.size(); ++k) s += (k ? ", " : "  [") + prefix_ + std::to_string(k + 1) + " = " + input_names[k];
+  return s + (input_names.empty() ? "" : "]");
+}
+
+}  // namespace drillbond::xml

@@ -1,0 +1,205 @@
+// Parsing: tinyxml2 -> Node tree with line numbers -> ModelSpec (schema-checked).
+#include "xml/model_file.h"
+
+#include <tinyxml2.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace drillbond::xml {
+
+namespace {
+
+constexpr std::size_t kMaxFileBytes = 64u << 20;
+
+// Allowed attributes per tag ('*' = the component tag, whose parameters are checked by type).
+struct TagSchema {
+  const char* tag;
+  std::vector<const char*> required;
+  std::vector<const char*> optional;
+};
+
+const std::vector<TagSchema>& schemas() {
+  static const std::vector<TagSchema> s = {
+      {"model", {"name"}, {"description"}},
+      {"parameter", {"name", "value"}, {"unit", "description"}},
+      {"element", {"id", "type"}, {"value", "compliance", "stiffness", "inertance", "resistance", "effort", "flow", "ratio",
+                                   "q0", "p0", "laws", "initial", "description"}},
+      {"bond", {"from", "to"}, {}},
+      {"component", {"id", "type"}, {}},  // + type parameters
+      {"point", {"name", "x"}, {}},
+      {"connect", {"from", "to"}, {}},
+      {"port", {"name", "element"}, {"description"}},
+      {"probe", {"name"}, {"element", "quantity", "component", "output", "unit"}},
+      {"simulation", {}, {"t_end", "dt_out", "integrator", "accuracy", "max_step", "events"}},
+      {"case", {"name"}, {"description"}},
+      {"set", {"name", "value"}, {}},
+      {"plot", {"name", "y"}, {"x", "title", "x_label", "y_label", "cases", "equal_aspect", "hline", "vline"}},
+  };
+  return s;
+}
+
+const TagSchema* schema(const std::string& tag) {
+  for (const auto& s : schemas())
+    if (tag == s.tag) return &s;
+  return nullptr;
+}
+
+std::string join(const std::vector<const char*>& v) {
+  std::string s;
+  for (const auto* x : v) s += (s.empty() ? "" : ", ") + std::string(x);
+  return s;
+}
+
+Node convert(const tinyxml2::XMLElement* e, const std::string& file, int depth) {
+  Node n;
+  n.tag = e->Name();
+  n.where = {file, e->GetLineNum()};
+  if (depth > 64) throw ModelError(n.where, "elements nested more than 64 deep");
+  for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
+    if (n.attributes.count(a->Name())) throw ModelError(n.where, "<" + n.tag + ">: attribute '" + a->Name() + "' given twice");
+    n.attributes[a->Name()] = Attribute{a->Value(), n.where};
+  }
+  for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) n.children.push_back(convert(c, file, depth + 1));
+  return n;
+}
+
+void check_attributes(const Node& n, bool allow_extra) {
+  const TagSchema* s = schema(n.tag);
+  for (const char* r : s->required)
+    if (!n.attributes.count(r)) throw ModelError(n.where, "<" + n.tag + "> needs attribute '" + r + "'");
+  if (allow_extra) return;
+  for (const auto& [name, a] : n.attributes) {
+    bool ok = false;
+    for (const char* r : s->required) ok = ok || name == r;
+    for (const char* o : s->optional) ok = ok || name == o;
+    if (!ok) {
+      std::vector<const char*> all = s->required;
+      all.insert(all.end(), s->optional.begin(), s->optional.end());
+      throw ModelError(a.where, "<" + n.tag + ">: unknown attribute '" + name + "' (allowed: " + join(all) + ")");
+    }
+  }
+}
+
+void check_children(const Node& parent, const std::set<std::string>& allowed) {
+  for (const auto& c : parent.children) {
+    if (!allowed.count(c.tag)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("<" + a + ">");
+      throw ModelError(c.where, "unknown element <" + c.tag + "> inside <" + parent.tag + ">" +
+                                    (allowed.empty() ? std::string(" (it takes no children)") : " (allowed: " + list + ")"));
+    }
+    check_attributes(c, c.tag == "component");
+    if (c.tag == "component") check_children(c, {"point"});
+    else if (c.tag == "case") check_children(c, {"set"});
+    else check_children(c, {});
+  }
+}
+
+std::vector<std::string> split_list(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(s);
+  while (std::getline(is, cur, sep)) {
+    const auto b = cur.find_first_not_of(" \t\n");
+    const auto e = cur.find_last_not_of(" \t\n");
+    if (b != std::string::npos) out.push_back(cur.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
+  if (doc.Error())
+    throw ModelError({file, doc.ErrorLineNum()}, std::string("malformed XML: ") + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
+  const auto* root = doc.RootElement();
+  if (!root) throw ModelError({file, 1}, "no root element; a model file starts with <model name=\"...\">");
+  ModelSpec spec;
+  spec.file = file;
+  spec.root = convert(root, file, 0);
+  if (spec.root.tag != "model")
+    throw ModelError(spec.root.where, "the root element is <" + spec.root.tag + ">, expected <model name=\"...\">");
+  check_attributes(spec.root, false);
+  check_children(spec.root, {"parameter", "element", "bond", "component", "connect", "port", "probe", "simulation", "case", "plot"});
+  spec.name = spec.root.attributes.at("name").value;
+  if (spec.name.empty()) throw ModelError(spec.root.where, "<model> has an empty name");
+  std::set<std::string> names;
+  int simulations = 0;
+  for (const auto& c : spec.root.children) {
+    if (c.tag == "parameter") {
+      const auto& n = c.attributes.at("name").value;
+      if (!names.insert(n).second) throw ModelError(c.where, "parameter '" + n + "' defined twice");
+      spec.parameters.emplace_back(n, c.attributes.at("value"));
+    } else if (c.tag == "case") {
+      CaseSpec cs;
+      cs.name = c.attributes.at("name").value;
+      cs.where = c.where;
+      for (const auto& s : spec.cases)
+        if (s.name == cs.name) throw ModelError(c.where, "case '" + cs.name + "' defined twice");
+      for (const auto& s : c.children) cs.sets.emplace_back(s.attributes.at("name").value, s.attributes.at("value").value);
+      spec.cases.push_back(cs);
+    } else if (c.tag == "plot") {
+      PlotSpec p;
+      p.where = c.where;
+      p.name = c.attributes.at("name").value;
+      p.y = split_list(c.attributes.at("y").value, ',');
+      auto get = [&](const char* k, std::string& out) { if (auto it = c.attributes.find(k); it != c.attributes.end()) out = it->second.value; };
+      get("x", p.x);
+      get("title", p.title);
+      get("x_label", p.x_label);
+      get("y_label", p.y_label);
+      get("cases", p.cases);
+      std::string eq, hl, vl;
+      get("equal_aspect", eq);
+      if (!eq.empty() && eq != "true" && eq != "false") throw ModelError(c.where, "<plot> equal_aspect must be true or false");
+      p.equal_aspect = eq == "true";
+      get("hline", hl);
+      get("vline", vl);
+      p.hline_exprs = split_list(hl, ',');
+      p.vline_exprs = split_list(vl, ',');
+      for (const auto& q : spec.plots)
+        if (q.name == p.name) throw ModelError(c.where, "plot '" + p.name + "' defined twice");
+      if (p.y.empty()) throw ModelError(c.where, "<plot> '" + p.name + "' has no y series");
+      spec.plots.push_back(p);
+    } else if (c.tag == "simulation") {
+      if (++simulations > 1) throw ModelError(c.where, "more than one <simulation>");
+    } else if (c.tag == "probe") {
+      const auto& n = c.attributes.at("name").value;
+      for (const auto& q : spec.probe_names)
+        if (q == n) throw ModelError(c.where, "probe '" + n + "' defined twice");
+      if (n == "time") throw ModelError(c.where, "probe name 'time' is reserved for the time column");
+      spec.probe_names.push_back(n);
+    }
+  }
+  // The simulation block with default parameters, so callers can show settings before a build.
+  spec.simulation = build(spec, {}).simulation;
+  return spec;
+}
+
+}  // namespace
+
+ModelSpec parse_string(const std::string& text, const std::string& virtual_name) {
+  if (text.size() > kMaxFileBytes) throw ModelError({virtual_name, 0}, "model text larger than 64 MiB");
+  tinyxml2::XMLDocument doc;
+  doc.Parse(text.c_str(), text.size());
+  return from_document(doc, virtual_name);
+}
+
+ModelSpec parse_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ModelError({path, 0}, std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes) throw ModelError({path, 0}, "file larger than 64 MiB; refusing to read it");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError({path, 0}, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_string(ss.str(), path);
+}
+
+BuiltModel load_string(const std::string& text, const BuildOptions& options) { return build(parse_string(text), options); }
+BuiltModel load_file(const std::string& path, const BuildOptions& options) { return build(parse_file(path), options); }
+
+}  // namespace drillbond::xml
