@@ -1,1 +1,26 @@
+# Benchmarks (docs/performance.md). Built with -DDRILLBOND_BUILD_BENCH=ON (the default).
+#   cmake --build <build> --target drillbond_bench drillbond_bench_scaling
+#   <build>/bench/drillbond_bench            full run (~10 min on 2 cores)
+#   <build>/bench/drillbond_bench --smoke    CI smoke: one iteration each, short runs (~1 min)
+find_package(benchmark REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
+# The hand-written Simbody System (C++17: Simbody 3.7 headers do not compile as C++20 with GCC 12).
+add_library(drillbond_bench_simbody STATIC simbody_hand.cc)
+target_include_directories(drillbond_bench_simbody PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(drillbond_bench_simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(drillbond_bench_simbody PRIVATE SimTKcommon SimTKmath)
+set_source_files_properties(simbody_hand.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
+
+add_executable(drillbond_bench bench_main.cc alloc_counter.cc)
+target_link_libraries(drillbond_bench PRIVATE drillbond_xml drillbond_sim drillbond_bench_simbody SimTKcommon SimTKmath
+                      Boost::headers benchmark::benchmark Threads::Threads)
+
+add_executable(drillbond_bench_scaling scaling_report.cc)
+target_link_libraries(drillbond_bench_scaling PRIVATE drillbond_xml drillbond_plot)
+
+# Smoke test for CI, only when the test suite is configured too (ctest -L bench).
+if(DRILLBOND_BUILD_TESTS)
+  add_test(NAME bench_smoke COMMAND drillbond_bench --smoke)
+  set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 600)
+endif()

@@ -1,0 +1,353 @@
+// drillbond_bench: Google Benchmark programs for the framework's performance targets
+// (docs/performance.md). Groups, by name prefix:
+//   Rhs/...       one f(t, x) evaluation: framework (CompiledModel::derivatives) vs hand-written
+//   AllocStep/... heap allocations per accepted integrator step after set-up (differenced runs)
+//   Run/...       whole runs of the contact model: 100 s simulated, output every 1 ms into a buffer
+//   Catalog/...   every method of integrator_catalog() on the contact model, events on/off
+//   Build/..., ChainRhs/...  model build time and RHS time vs size (chains of masses and springs)
+// `--smoke` (first argument) shortens everything for CI: one iteration each, 1 s runs, 0.2 s catalog runs.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include <boost/numeric/odeint.hpp>
+
+#include "bench/alloc_counter.h"
+#include "bench/models.h"
+#include "sim/integrator.h"
+
+namespace db = drillbond;
+namespace bn = drillbond::bench;
+
+namespace {
+
+bool g_smoke = false;
+double run_t_end() { return g_smoke ? 1.0 : 100.0; }
+double catalog_t_end() { return g_smoke ? 0.2 : 1.0; }
+constexpr double kDtOut = 1e-3, kAccuracy = 1e-6;
+constexpr double kCatalogTimeout = 10.0;  // seconds of wall time per catalog run
+
+bn::SpanSpec contact_a() { return {}; }
+bn::SpanSpec contact_b() {
+  bn::SpanSpec s;
+  s.modes = 50;
+  s.points = {2.1, 5.3, 7.7};
+  return s;
+}
+
+void set_alloc_counter(benchmark::State& state, long allocs) {
+  state.counters["allocs_per_eval"] = benchmark::Counter(static_cast<double>(allocs) / static_cast<double>(state.iterations()));
+}
+
+// ---- 1. RHS --------------------------------------------------------------------------------------
+
+void rhs_framework(benchmark::State& state, bn::SpanModel& sm) {
+  const auto xh = bn::span_test_state(sm.params);
+  std::vector<double> x(sm.model->state_size(), 0.0), dx(sm.model->state_size());
+  for (std::size_t i = 0; i < xh.size(); ++i) x[sm.perm[i]] = xh[i];
+  bn::ModalContactRhs hand(sm.params);
+  const double diff = bn::compare_rhs(*sm.model, hand, sm.perm, xh);
+  if (diff > 1e-12) state.SkipWithError(("framework and hand-written f differ: rel " + std::to_string(diff)).c_str());
+  const long a0 = bn::allocation_count();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x.data());
+    sm.model->derivatives(0.0, x.data(), dx.data());
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+  set_alloc_counter(state, bn::allocation_count() - a0);
+  state.counters["states"] = static_cast<double>(sm.model->state_size());
+  state.counters["ops"] = static_cast<double>(sm.model->op_count());
+}
+
+void rhs_hand(benchmark::State& state, const bn::ModalContactParams& p) {
+  bn::ModalContactRhs hand(p);
+  auto x = bn::span_test_state(p);
+  std::vector<double> dx(x.size());
+  const long a0 = bn::allocation_count();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x.data());
+    hand(x.data(), dx.data());
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+  set_alloc_counter(state, bn::allocation_count() - a0);
+  state.counters["states"] = static_cast<double>(x.size());
+}
+
+void BM_Rhs_ContactA_Framework(benchmark::State& s) { auto m = bn::load_span(contact_a()); rhs_framework(s, m); }
+void BM_Rhs_ContactA_RawExpression(benchmark::State& s) { auto m = bn::raw_span(contact_a()); rhs_framework(s, m); }
+void BM_Rhs_ContactA_Hand(benchmark::State& s) { rhs_hand(s, bn::span_params(contact_a())); }
+void BM_Rhs_Modal50x3_Framework(benchmark::State& s) { auto m = bn::load_span(contact_b()); rhs_framework(s, m); }
+void BM_Rhs_Modal50x3_Hand(benchmark::State& s) { rhs_hand(s, bn::span_params(contact_b())); }
+BENCHMARK(BM_Rhs_ContactA_Framework)->Name("Rhs/contact5/framework");
+BENCHMARK(BM_Rhs_ContactA_RawExpression)->Name("Rhs/contact5/framework_raw_expressionlaw");
+BENCHMARK(BM_Rhs_ContactA_Hand)->Name("Rhs/contact5/hand");
+BENCHMARK(BM_Rhs_Modal50x3_Framework)->Name("Rhs/modal50x3/framework");
+BENCHMARK(BM_Rhs_Modal50x3_Hand)->Name("Rhs/modal50x3/hand");
+
+std::vector<double> chain_state(std::size_t n) {
+  std::vector<double> x(2 * n);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(0.37 * i);
+  return x;
+}
+
+void BM_Rhs_Chain_Framework(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  db::CompileOptions o;
+  o.energy_audit = false;
+  auto m = db::CompiledModel::compile(bn::chain_graph(n), {}, o);
+  const auto perm = bn::chain_perm(*m, n);
+  bn::ChainRhs hand{n, 1.0, 1e4};
+  const auto xh = chain_state(n);
+  const double diff = bn::compare_rhs(*m, hand, perm, xh);
+  if (diff > 1e-12) state.SkipWithError(("framework and hand-written chain differ: rel " + std::to_string(diff)).c_str());
+  std::vector<double> x(m->state_size()), dx(m->state_size());
+  for (std::size_t i = 0; i < xh.size(); ++i) x[perm[i]] = xh[i];
+  const long a0 = bn::allocation_count();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x.data());
+    m->derivatives(0.0, x.data(), dx.data());
+    benchmark::ClobberMemory();
+  }
+  set_alloc_counter(state, bn::allocation_count() - a0);
+  state.counters["elements"] = static_cast<double>(m->graph().element_count());
+  state.counters["ops"] = static_cast<double>(m->op_count());
+  state.counters["ns_per_element"] = benchmark::Counter(static_cast<double>(m->graph().element_count()),
+                                                        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_Rhs_Chain_Hand(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  bn::ChainRhs hand{n, 1.0, 1e4};
+  auto x = chain_state(n);
+  std::vector<double> dx(x.size());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x.data());
+    hand(x.data(), dx.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Rhs_Chain_Framework)->Name("Rhs/chain/framework")->Arg(1000);
+BENCHMARK(BM_Rhs_Chain_Hand)->Name("Rhs/chain/hand")->Arg(1000);
+
+// ---- 2. allocations per integrator step ---------------------------------------------------------
+
+struct RunStats {
+  db::RunOutcome out;
+  long allocs = 0;
+};
+
+RunStats run_framework(db::CompiledModel& m, const std::string& method, double t_end, bool events,
+                       std::vector<double>& buf, std::size_t iw, const std::atomic<bool>* interrupt = nullptr) {
+  db::IntegratorSettings s;
+  s.method = method;
+  s.accuracy = kAccuracy;
+  s.t_end = t_end;
+  s.dt_out = kDtOut;
+  s.localize_events = events;
+  const std::size_t n_out = static_cast<std::size_t>(db::output_interval_count(s)) + 1;
+  if (buf.size() < n_out) buf.assign(n_out, 0.0);
+  std::size_t k = 0;
+  double* b = buf.data();
+  const db::Observer obs = [&k, b, iw, n_out](double, const double* x) {
+    if (k < n_out) b[k++] = x[iw];
+    return true;
+  };
+  const long a0 = bn::allocation_count();
+  RunStats r;
+  r.out = db::integrate(m, s, obs, interrupt);
+  r.allocs = bn::allocation_count() - a0;
+  return r;
+}
+
+void BM_AllocStep(benchmark::State& state, const std::string& method) {
+  auto sm = bn::load_span(contact_a());
+  const std::size_t iw = sm.perm[2 * 5];
+  std::vector<double> buf;
+  const double T1 = g_smoke ? 0.1 : 1.0;
+  RunStats r1, r2;
+  for (auto _ : state) {
+    r1 = run_framework(*sm.model, method, T1, true, buf, iw);
+    r2 = run_framework(*sm.model, method, 2 * T1, true, buf, iw);
+  }
+  const double ds = static_cast<double>(r2.out.stats.steps - r1.out.stats.steps);
+  const double de = static_cast<double>(r2.out.stats.rhs_evaluations - r1.out.stats.rhs_evaluations);
+  const double da = static_cast<double>(r2.allocs - r1.allocs);
+  state.counters["allocs_per_step"] = da / ds;
+  state.counters["allocs_per_rhs"] = da / de;
+  state.counters["allocs_setup"] = static_cast<double>(r1.allocs) - da / ds * static_cast<double>(r1.out.stats.steps);
+  state.counters["events_per_s"] = static_cast<double>(r2.out.stats.events - r1.out.stats.events) / T1;
+}
+BENCHMARK_CAPTURE(BM_AllocStep, rk_merson, std::string("rk-merson"))->Name("AllocStep/rk-merson")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AllocStep, dopri5, std::string("dopri5"))->Name("AllocStep/dopri5")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AllocStep, cvode_adams, std::string("cvode-adams"))->Name("AllocStep/cvode-adams")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// ---- 3. whole runs -----------------------------------------------------------------------------
+
+void run_counters(benchmark::State& state, long steps, long rhs, long events, double checksum) {
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["rhs"] = static_cast<double>(rhs);
+  state.counters["events"] = static_cast<double>(events);
+  state.counters["w_end"] = checksum;
+}
+
+void BM_Run_Framework(benchmark::State& state, const std::string& method, bool events, bool audit) {
+  auto sm = bn::load_span(contact_a(), audit);
+  const std::size_t iw = sm.perm[2 * 5];
+  std::vector<double> buf;
+  RunStats r;
+  for (auto _ : state) r = run_framework(*sm.model, method, run_t_end(), events, buf, iw);
+  if (r.out.reason != db::StopReason::Completed) state.SkipWithError(r.out.message.c_str());
+  run_counters(state, r.out.stats.steps, r.out.stats.rhs_evaluations, r.out.stats.events, buf.back());
+}
+BENCHMARK_CAPTURE(BM_Run_Framework, rkm, std::string("rk-merson"), true, false)->Name("Run/rk-merson/framework/events")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_Framework, rkm_noev, std::string("rk-merson"), false, false)->Name("Run/rk-merson/framework/no_events")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_Framework, rkm_audit, std::string("rk-merson"), true, true)->Name("Run/rk-merson/framework/events+audit")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_Framework, dp5, std::string("dopri5"), true, false)->Name("Run/dopri5/framework/events")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_Framework, dp5_noev, std::string("dopri5"), false, false)->Name("Run/dopri5/framework/no_events")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_Run_HandSimbody(benchmark::State& state, bool events) {
+  const auto p = bn::span_params(contact_a());
+  const std::size_t n_out = static_cast<std::size_t>(std::llround(run_t_end() / kDtOut)) + 1;
+  std::vector<double> buf(n_out);
+  bn::HandRunResult r;
+  for (auto _ : state) r = bn::run_hand_simbody(p, run_t_end(), kDtOut, kAccuracy, events, buf.data(), n_out);
+  run_counters(state, r.steps, r.rhs, r.events, buf.back());
+}
+BENCHMARK_CAPTURE(BM_Run_HandSimbody, ev, true)->Name("Run/rk-merson/hand_simbody/events")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_HandSimbody, noev, false)->Name("Run/rk-merson/hand_simbody/no_events")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_Run_HandOdeint(benchmark::State& state) {
+  namespace odeint = boost::numeric::odeint;
+  using Vec = std::vector<double>;
+  const auto p = bn::span_params(contact_a());
+  const std::size_t n_out = static_cast<std::size_t>(std::llround(run_t_end() / kDtOut)) + 1;
+  std::vector<double> times(n_out), buf(n_out);
+  for (std::size_t k = 0; k < n_out; ++k) times[k] = static_cast<double>(k) * kDtOut;
+  times.back() = run_t_end();
+  long steps = 0, rhs = 0;
+  for (auto _ : state) {
+    bn::ModalContactRhs f(p);
+    rhs = 0;
+    auto sys = [&f, &rhs](const Vec& x, Vec& dx, double) { ++rhs; f(x.data(), dx.data()); };
+    Vec x = p.x0;
+    std::size_t k = 0;
+    const std::size_t iw = 2 * p.modes;
+    auto obs = [&](const Vec& xs, double) { buf[k++] = xs[iw]; };
+    auto stepper = odeint::make_dense_output(kAccuracy, kAccuracy, odeint::runge_kutta_dopri5<Vec>());
+    steps = static_cast<long>(odeint::integrate_times(stepper, sys, x, times.begin(), times.end(), 1e-4, obs));
+  }
+  run_counters(state, steps, rhs, 0, buf.back());
+}
+BENCHMARK(BM_Run_HandOdeint)->Name("Run/dopri5/hand_odeint/no_events")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// ---- 5. integrator catalog ---------------------------------------------------------------------
+
+const std::vector<double>& catalog_reference() {
+  static std::vector<double> ref = [] {
+    auto sm = bn::load_span(contact_a());
+    auto r = [&] {
+      db::IntegratorSettings st;
+      st.method = "rk-merson";
+      st.accuracy = 1e-11;
+      st.t_end = catalog_t_end();
+      st.dt_out = kDtOut;
+      const std::size_t iw = sm.perm[10];
+      std::vector<double> out;
+      const db::Observer obs = [&out, iw](double, const double* x) { out.push_back(x[iw]); return true; };
+      db::integrate(*sm.model, st, obs);
+      return out;
+    }();
+    return r;
+  }();
+  return ref;
+}
+
+void BM_Catalog(benchmark::State& state, const std::string& method, bool events) {
+  auto sm = bn::load_span(contact_a());
+  const std::size_t iw = sm.perm[10];
+  const auto& ref = catalog_reference();
+  std::vector<double> buf;
+  RunStats r;
+  for (auto _ : state) {
+    std::atomic<bool> stop{false};
+    std::atomic<bool> done{false};
+    std::thread watchdog([&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      while (!done.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > kCatalogTimeout) stop = true;
+      }
+    });
+    r = run_framework(*sm.model, method, catalog_t_end(), events, buf, iw, &stop);
+    done = true;
+    watchdog.join();
+  }
+  double err = 0;
+  const bool completed = r.out.reason == db::StopReason::Completed;
+  if (completed)
+    for (std::size_t k = 0; k < ref.size() && k < buf.size(); ++k) err = std::max(err, std::fabs(buf[k] - ref[k]));
+  run_counters(state, r.out.stats.steps, r.out.stats.rhs_evaluations, r.out.stats.events, completed ? buf.back() : NAN);
+  state.counters["failed"] = static_cast<double>(r.out.stats.failed_steps);
+  state.counters["completed"] = completed ? 1 : 0;
+  state.counters["max_err_w"] = completed ? err : NAN;
+  state.counters["t_stop"] = r.out.t_stop;
+}
+
+// ---- 4. scaling ----------------------------------------------------------------------------------
+
+std::size_t cells_for(std::size_t elements) { return std::max<std::size_t>(1, (elements + 1) / 4); }
+
+void BM_Build(benchmark::State& state) {
+  const std::size_t n = cells_for(static_cast<std::size_t>(state.range(0)));
+  std::size_t elements = 0;
+  double t_graph = 0, t_compile = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto g = bn::chain_graph(n);
+    const auto t1 = std::chrono::steady_clock::now();
+    elements = g.element_count();
+    db::CompileOptions o;
+    o.energy_audit = false;
+    auto m = db::CompiledModel::compile(std::move(g), {}, o);
+    const auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(m.get());
+    t_graph += std::chrono::duration<double>(t1 - t0).count();
+    t_compile += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["elements"] = static_cast<double>(elements);
+  state.counters["graph_us_per_element"] = 1e6 * t_graph / it / static_cast<double>(elements);
+  state.counters["compile_us_per_element"] = 1e6 * t_compile / it / static_cast<double>(elements);
+}
+BENCHMARK(BM_Build)->Name("Build/chain")->RangeMultiplier(10)->Range(10, 100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rhs_Chain_Framework)->Name("ChainRhs/framework")->RangeMultiplier(10)->Range(10, 100000);
+BENCHMARK(BM_Rhs_Chain_Hand)->Name("ChainRhs/hand")->RangeMultiplier(10)->Range(10, 100000);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  static char min_time[] = "--benchmark_min_time=0";
+  if (argc > 1 && std::strcmp(argv[1], "--smoke") == 0) {
+    g_smoke = true;
+    args.erase(args.begin() + 1);
+    args.push_back(min_time);
+  }
+  for (const auto& info : db::integrator_catalog())
+    for (bool ev : {true, false})
+      benchmark::RegisterBenchmark(("Catalog/" + info.name + (ev ? "/events" : "/no_events")).c_str(),
+                                   [name = info.name, ev](benchmark::State& s) { BM_Catalog(s, name, ev); })
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond);
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

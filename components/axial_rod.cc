@@ -1,0 +1,234 @@
+#include "components/axial_rod.h"
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+namespace drillbond::components {
+
+namespace {
+
+Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
+                     LawPtr law = nullptr) {
+  Element e;
+  e.id = id;
+  e.kind = kind;
+  e.law = std::move(law);
+  e.where = where;
+  e.origin = origin;
+  if (kind == ElementKind::C || kind == ElementKind::I) e.initial_state = {0.0};
+  return e;
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// Parses a non-negative integer occupying all of `s`.
+std::optional<std::size_t> parse_index(const std::string& s) {
+  if (s.empty() || s.size() > 9) return std::nullopt;
+  std::size_t v = 0;
+  for (char ch : s) {
+    if (ch < '0' || ch > '9') return std::nullopt;
+    v = v * 10 + static_cast<std::size_t>(ch - '0');
+  }
+  return v;
+}
+
+}  // namespace
+
+AxialRod::AxialRod(const ComponentArgs& args) : Component(args.id, args.where) {
+  L_ = args.get("length");
+  E_ = args.get("youngs_modulus");
+  rho_ = args.get("density");
+  const double od = args.get("outer_diameter"), id_ = args.get("inner_diameter");
+  if (id_ >= od)
+    fail("inner_diameter = " + num(id_) + " m must be smaller than outer_diameter = " + num(od) +
+         " m (the cross-section would have no area)");
+  A_ = std::numbers::pi * (od * od - id_ * id_) / 4.0;
+  n_ = static_cast<std::size_t>(args.get("segments"));
+  c_per_length_ = args.get("damping_per_length");
+  top_req_ = args.get("top_end") == 1.0 ? EndType::Spring : EndType::Mass;
+  bottom_req_ = args.get("bottom_end") == 1.0 ? EndType::Spring : EndType::Mass;
+}
+
+double AxialRod::wave_speed() const { return std::sqrt(E_ / rho_); }
+
+AxialRod::EndType AxialRod::top_end() const { return top_used_ ? top_req_ : EndType::Mass; }
+AxialRod::EndType AxialRod::bottom_end() const { return bottom_used_ ? bottom_req_ : EndType::Mass; }
+
+// Tributary length of node j (h/2 at the ends, h inside), with a spring-type end's share moved to
+// its neighbour node.
+static double tributary(std::size_t j, std::size_t n, bool top_spring, bool bottom_spring, double h) {
+  double t = (j == 0 || j == n) ? 0.5 * h : h;
+  if (top_spring) {
+    if (j == 0) t = 0.0;
+    else if (j == 1) t += 0.5 * h;
+  }
+  if (bottom_spring) {
+    if (j == n) t = 0.0;
+    else if (j + 1 == n) t += 0.5 * h;
+  }
+  if (n == 1 && top_spring && bottom_spring) t = 0.0;
+  return t;
+}
+
+double AxialRod::node_mass(std::size_t j) const {
+  const double h = L_ / static_cast<double>(n_);
+  return rho_ * A_ * tributary(j, n_, top_end() == EndType::Spring, bottom_end() == EndType::Spring, h);
+}
+
+double AxialRod::node_damping(std::size_t j) const {
+  const double h = L_ / static_cast<double>(n_);
+  return c_per_length_ * tributary(j, n_, top_end() == EndType::Spring, bottom_end() == EndType::Spring, h);
+}
+
+PortRef AxialRod::use_port(const std::string& port) {
+  bool* used = port == "top" ? &top_used_ : port == "bottom" ? &bottom_used_ : nullptr;
+  if (!used) unknown_port(port, {"top", "bottom"});
+  if (*used) fail("port '" + port + "' is connected more than once (each port takes one connection)");
+  *used = true;
+  return PortRef{port == "top" ? node_junction(0) : node_junction(n_), true};
+}
+
+std::optional<double> AxialRod::initial_displacement(const std::string& port) const {
+  if (port != "top" && port != "bottom") return std::nullopt;
+  // All segments start unstrained, so both ends start at the top's displacement.
+  return u_top0_ ? *u_top0_ : (u_bottom0_ ? *u_bottom0_ : 0.0);
+}
+
+void AxialRod::set_peer_initial_displacement(const std::string& port, double value) {
+  if (port == "top") u_top0_ = value;
+  else if (port == "bottom") u_bottom0_ = value;
+}
+
+void AxialRod::build(BondGraph& g) {
+  const auto& w = where();
+  if (top_end() == EndType::Spring && bottom_end() == EndType::Spring && n_ < 2)
+    fail("has both ends of type spring (top_end = bottom_end = 1) and 1 segment: no node would carry mass; "
+         "use segments >= 2");
+  const double k = segment_stiffness();
+  for (std::size_t j = 0; j <= n_; ++j) {
+    g.add_element(make_element(node_junction(j), ElementKind::One, id(), w));
+    const double m = node_mass(j);
+    if (m > 0.0) {
+      g.add_element(make_element(mass_element(j), ElementKind::I, id(), w, std::make_shared<LinearLaw>(1.0 / m, true)));
+      g.add_bond(node_junction(j), mass_element(j), w);
+    }
+    const double c = node_damping(j);
+    if (c > 0.0) {
+      g.add_element(make_element(damper_element(j), ElementKind::R, id(), w, std::make_shared<LinearLaw>(c)));
+      g.add_bond(node_junction(j), damper_element(j), w);
+    }
+  }
+  for (std::size_t s = 1; s <= n_; ++s) {
+    g.add_element(make_element(force_junction(s), ElementKind::Zero, id(), w));
+    g.add_element(make_element(spring_element(s), ElementKind::C, id(), w, std::make_shared<LinearLaw>(k)));
+    g.add_bond(node_junction(s - 1), force_junction(s), w);
+    g.add_bond(force_junction(s), node_junction(s), w);
+    g.add_bond(force_junction(s), spring_element(s), w);
+  }
+  // Displacement sensor: a C with a zero law on the top node integrates its velocity and exerts no force.
+  Element sensor = make_element(top_sensor(), ElementKind::C, id(), w, std::make_shared<LinearLaw>(0.0));
+  sensor.initial_state = {initial_displacement("top").value_or(0.0)};
+  g.add_element(std::move(sensor));
+  g.add_bond(node_junction(0), top_sensor(), w);
+}
+
+// "top" -> 0, "bottom" -> N, "node<j>" -> j; the rest of the name after '.' goes to `quantity`.
+std::optional<std::size_t> AxialRod::node_of(const std::string& name, std::string& quantity) const {
+  const auto at = name.find('@');
+  if (at != std::string::npos) {  // "displacement@<j>", "velocity@<j>", "force@<k>"
+    quantity = name.substr(0, at);
+    return parse_index(name.substr(at + 1));
+  }
+  const auto dot = name.find('.');
+  if (dot == std::string::npos) return std::nullopt;
+  const std::string where = name.substr(0, dot);
+  quantity = name.substr(dot + 1);
+  if (where == "top") return 0;
+  if (where == "bottom") return n_;
+  if (where.rfind("node", 0) == 0) return parse_index(where.substr(4));
+  if (where.rfind("segment", 0) == 0) {
+    quantity = "segment." + quantity;
+    return parse_index(where.substr(7));
+  }
+  return std::nullopt;
+}
+
+std::shared_ptr<OutputFunction> AxialRod::output(const std::string& name) const {
+  std::string q;
+  const auto j = node_of(name, q);
+  const std::vector<std::string> known{"top.displacement", "top.velocity", "bottom.displacement", "bottom.velocity",
+                                       "node<j>.displacement (j = 0.." + std::to_string(n_) + ")", "node<j>.velocity",
+                                       "segment<k>.force (k = 1.." + std::to_string(n_) + ", compression positive)",
+                                       "displacement@<j>", "velocity@<j>", "force@<k>"};
+  if (!j) unknown_output(name, known);
+  if (q == "displacement" && *j <= n_) {
+    std::vector<std::string> el{top_sensor()};
+    std::vector<double> coef{1.0};
+    for (std::size_t s = 1; s <= *j; ++s) {
+      el.push_back(spring_element(s));
+      coef.push_back(-1.0);
+    }
+    return std::make_shared<LinearStateOutput>(std::move(el), std::move(coef));
+  }
+  if (q == "velocity" && *j <= n_)
+    return std::make_shared<BondVariableOutput>(node_junction(*j), BondVariableOutput::Which::Flow);
+  if ((q == "segment.force" || q == "force") && *j >= 1 && *j <= n_)
+    return std::make_shared<BondVariableOutput>(spring_element(*j), BondVariableOutput::Which::Effort);
+  unknown_output(name, known);
+}
+
+std::vector<std::string> AxialRod::notes() const {
+  const double c = wave_speed();
+  return {"AxialRod '" + id() + "': wave speed " + num(c) + " m/s, mass " + num(total_mass()) + " kg; fixed-free f1 = " +
+          num(c / (4 * L_)) + " Hz, free-free f1 = " + num(c / (2 * L_)) + " Hz; " + std::to_string(n_) +
+          " segments resolve modes well below about " + num(static_cast<double>(n_) * c / (2 * L_) / 4) + " Hz"};
+}
+
+void register_axial_rod() {
+  ComponentInfo info;
+  info.type = "AxialRod";
+  info.summary =
+      "Drill pipe or collar section in axial motion, lumped into N segments: N + 1 node masses (rho A h, half at "
+      "the ends) joined by N springs E A / h. Displacement/velocity positive downward, segment force compression "
+      "positive.";
+  info.parameters = {
+      {"length", "m", "section length L", std::nullopt, 0.0, 1e300, true, false},
+      {"youngs_modulus", "Pa", "Young's modulus E", 207e9, 0.0, 1e300, true, false},
+      {"density", "kg/m^3", "density rho of the steel (plus mud carried along, if wanted)", 7850.0, 0.0, 1e300, true,
+       false},
+      {"outer_diameter", "m", "outer diameter OD", std::nullopt, 0.0, 1e300, true, false},
+      {"inner_diameter", "m", "inner (bore) diameter ID, < OD (0 = solid)", 0.0, 0.0, 1e300, false, false},
+      {"segments", "1", "number N of segments of length h = L/N", 10.0, 1.0, 100000.0, false, true},
+      {"damping_per_length", "N*s/m^2", "distributed viscous damping to ground per unit length (mud), lumped as "
+                                        "c' times the node's tributary length", 0.0, 0.0, 1e300, false, false},
+      {"top_end", "1", "port type of 'top': 0 = mass (the end node carries its half segment mass; connect to a "
+                       "ShockSub, a BitRock, a HoistingSpring without mass or a rod end of type 1), 1 = spring "
+                       "(the end node is massless, its mass goes to node 1; connect to a mass-type port: a rod end "
+                       "of type 0, a HoistingSpring with mass, a flow source)", 0.0, 0.0, 1.0, false, true},
+      {"bottom_end", "1", "port type of 'bottom', as top_end", 0.0, 0.0, 1.0, false, true},
+  };
+  info.ports = {
+      {"top", "upper end node, a 1-junction: flow = its downward velocity; effort on a bond into the rod = the "
+              "compressive force applied there. Either connection direction works. Unconnected: free end."},
+      {"bottom", "lower end node, a 1-junction, as 'top'. Unconnected: free end."},
+  };
+  info.outputs = {
+      {"top.displacement", "m", "displacement of the top node (downward positive)"},
+      {"top.velocity", "m/s", "velocity of the top node"},
+      {"bottom.displacement", "m", "displacement of the bottom node"},
+      {"bottom.velocity", "m/s", "velocity of the bottom node"},
+      {"node<j>.displacement", "m", "displacement of node j = 0..N (also displacement@<j>)"},
+      {"node<j>.velocity", "m/s", "velocity of node j = 0..N (also velocity@<j>)"},
+      {"segment<k>.force", "N", "axial force in segment k = 1..N, compression positive (also force@<k>)"},
+  };
+  register_component(std::move(info), [](const ComponentArgs& a) { return std::make_unique<AxialRod>(a); });
+}
+
+}  // namespace drillbond::components

@@ -1,0 +1,96 @@
+#include "components/mass_imbalance.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace drillbond::components {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// Power leaving the source into what it is connected to: -inward * e * f (positive = delivered).
+class DeliveredPower final : public OutputFunction {
+ public:
+  explicit DeliveredPower(std::string element) : element_(std::move(element)) {}
+  void bind(const ModelLayout& layout) override {
+    e_ = layout.effort_slot(element_);
+    f_ = layout.flow_slot(element_);
+    sign_ = -layout.inward_sign(element_);
+  }
+  double value(const RunView& run) const override { return sign_ * run.vars[e_] * run.vars[f_]; }
+
+ private:
+  std::string element_;
+  std::size_t e_ = 0, f_ = 0;
+  double sign_ = 1.0;
+};
+}  // namespace
+
+void CosineForceLaw::evaluate(const double*, double* out, const LawContext& ctx) const {
+  out[0] = a_ * std::cos(w_ * ctx.t + phi_);
+}
+
+std::string CosineForceLaw::describe(const std::vector<std::string>&) const {
+  return num(a_) + " * cos(" + num(w_) + " * t + " + num(phi_) + ")";
+}
+
+MassImbalance::MassImbalance(const ComponentArgs& a)
+    : Component(a.id, a.where),
+      m_(a.get("mass")),
+      e_(a.get("eccentricity")),
+      omega_(a.get("rpm") * 2.0 * std::numbers::pi / 60.0),
+      phi_(a.get("phase")) {}
+
+PortRef MassImbalance::use_port(const std::string& port) {
+  if (port != "port") unknown_port(port, {"port"});
+  if (connected_) fail("port 'port' is connected more than once; an unbalance drives one point");
+  connected_ = true;
+  return PortRef{id(), false};
+}
+
+void MassImbalance::build(BondGraph& g) {
+  if (!connected_)
+    fail("port 'port' is not connected; connect it to a span point: <connect from=\"" + id() + ".port\" to=\"span.point\"/>");
+  Element e;
+  e.id = id();
+  e.kind = ElementKind::Se;
+  e.law = std::make_shared<CosineForceLaw>(force_amplitude(), omega_, phi_);
+  e.where = where();
+  e.origin = id();
+  g.add_element(std::move(e));
+}
+
+std::shared_ptr<OutputFunction> MassImbalance::output(const std::string& name) const {
+  if (name == "force") return std::make_shared<BondVariableOutput>(id(), BondVariableOutput::Which::Effort);
+  if (name == "power") return std::make_shared<DeliveredPower>(id());
+  unknown_output(name, {"force", "power"});
+}
+
+void register_mass_imbalance() {
+  ComponentInfo info;
+  info.type = "MassImbalance";
+  info.summary = "Rotating mass unbalance in one lateral plane: F(t) = mass eccentricity Omega^2 cos(Omega t + phase), "
+                 "Omega = 2 pi rpm / 60, at a span point (an effort source).";
+  const double inf = 1e300;
+  info.parameters = {
+      {"mass", "kg", "unbalanced mass m_e", std::nullopt, 0, inf},
+      {"eccentricity", "m", "radius e of the unbalanced mass from the rotation axis", std::nullopt, 0, inf},
+      {"rpm", "rev/min", "rotary speed N; Omega = 2 pi N / 60", std::nullopt, 0, inf},
+      {"phase", "rad", "angle of the unbalance from the model plane at t = 0", 0.0},
+  };
+  info.ports = {{"port", "an Se whose effort is F(t); connect it into a span point: <connect from=\"unb.port\" "
+                         "to=\"span.point\"/> (then F > 0 pushes the point toward +w)"}};
+  info.outputs = {
+      {"force", "N", "F(t), the source's effort"},
+      {"power", "W", "power delivered into the string, F(t) times the point velocity"},
+  };
+  register_component(std::move(info), [](const ComponentArgs& a) { return std::make_unique<MassImbalance>(a); });
+}
+
+}  // namespace drillbond::components

@@ -1,0 +1,62 @@
+#pragma once
+// ModalBeamSpan: lateral vibration of a pinned-pinned Euler-Bernoulli span (the BHA between bit and
+// stabilizer) under a constant axial load, in one plane, as a modal bond graph. See
+// docs/components/ModalBeamSpan.md for the equations, conventions and bond-graph fragment.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "components/component.h"
+
+namespace drillbond::components {
+
+class ModalBeamSpan final : public Component {
+ public:
+  explicit ModalBeamSpan(const ComponentArgs& args);
+
+  PortRef use_port(const std::string& port) override;
+  void build(BondGraph& graph) override;
+  std::shared_ptr<OutputFunction> output(const std::string& name) const override;
+  std::optional<double> initial_displacement(const std::string& port) const override;
+  std::vector<std::string> notes() const override;
+
+  // Derived quantities (SI), n = 1..modes.
+  std::size_t modes() const { return n_modes_; }
+  double length() const { return L_; }
+  double bending_stiffness() const { return EI_; }    // E I [N m^2]
+  double mass_per_length() const { return mu_; }     // steel + added + internal mud [kg/m]
+  double buckling_load() const { return P_cr_; }     // pi^2 EI / L^2 [N]
+  double modal_mass(std::size_t n) const { return m_[n - 1]; }
+  double modal_stiffness(std::size_t n) const { return k_[n - 1]; }  // may be <= 0 past P_n
+  double modal_damping(std::size_t n) const { return c_[n - 1]; }
+  double unloaded_frequency(std::size_t n) const;  // w_n0 / (2 pi) [Hz]
+  // Loaded frequency w_n / (2 pi) [Hz]; past the n-th buckling load, minus the growth rate
+  // sqrt(-k_n/m_n) / (2 pi) (a negative value flags the statically unstable mode).
+  double frequency(std::size_t n) const;
+  double shape(std::size_t n, double x) const;  // phi_n(x) = sin(n pi x / L)
+
+  // Element ids (for tests and outputs).
+  std::string mode_junction(std::size_t n) const { return id() + ".mode" + std::to_string(n); }
+  std::string mass_element(std::size_t n) const { return mode_junction(n) + ".mass"; }
+  std::string stiffness_element(std::size_t n) const { return mode_junction(n) + ".stiffness"; }
+  std::string damping_element(std::size_t n) const { return mode_junction(n) + ".damping"; }
+
+ private:
+  struct Point {
+    std::string name;
+    double x = 0;
+    bool used = false;
+  };
+  const Point* find_point(const std::string& name) const;
+
+  std::vector<Point> points_;
+  std::size_t n_modes_ = 0;
+  double L_ = 0, E_ = 0, EI_ = 0, mu_ = 0, P_ = 0, P_cr_ = 0;
+  std::size_t initial_mode_ = 1;
+  double eta0_ = 0, eta_dot0_ = 0;
+  std::vector<double> m_, k_, c_, w0_;
+};
+
+void register_modal_beam_span();
+
+}  // namespace drillbond::components

@@ -1,0 +1,94 @@
+#include "components/vibration_tool.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace drillbond::components {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// Power leaving the source into what it is connected to: -inward * e * f (positive = delivered).
+class DeliveredPower final : public OutputFunction {
+ public:
+  explicit DeliveredPower(std::string element) : element_(std::move(element)) {}
+  void bind(const ModelLayout& layout) override {
+    e_ = layout.effort_slot(element_);
+    f_ = layout.flow_slot(element_);
+    sign_ = -layout.inward_sign(element_);
+  }
+  double value(const RunView& run) const override { return sign_ * run.vars[e_] * run.vars[f_]; }
+
+ private:
+  std::string element_;
+  std::size_t e_ = 0, f_ = 0;
+  double sign_ = 1.0;
+};
+}  // namespace
+
+void SineForceLaw::evaluate(const double*, double* out, const LawContext& ctx) const {
+  out[0] = mean_ + a_ * std::sin(w_ * ctx.t + phi_);
+}
+
+std::string SineForceLaw::describe(const std::vector<std::string>&) const {
+  std::string s = num(a_) + " * sin(" + num(w_) + " * t + " + num(phi_) + ")";
+  if (mean_ != 0.0) s = num(mean_) + " + " + s;
+  return s;
+}
+
+VibrationTool::VibrationTool(const ComponentArgs& a)
+    : Component(a.id, a.where), F0_(a.get("amplitude")), f_(a.get("frequency")), phi_(a.get("phase")), mean_(a.get("mean_force")) {}
+
+PortRef VibrationTool::use_port(const std::string& port) {
+  if (port != "port") unknown_port(port, {"port"});
+  if (connected_) fail("port 'port' is connected more than once; a tool drives one point");
+  connected_ = true;
+  return PortRef{id(), false};
+}
+
+void VibrationTool::build(BondGraph& g) {
+  if (!connected_)
+    fail("port 'port' is not connected; connect it to a span point: <connect from=\"" + id() + ".port\" to=\"span.point\"/>");
+  Element e;
+  e.id = id();
+  e.kind = ElementKind::Se;
+  e.law = std::make_shared<SineForceLaw>(F0_, 2.0 * std::numbers::pi * f_, phi_, mean_);
+  e.where = where();
+  e.origin = id();
+  g.add_element(std::move(e));
+}
+
+std::shared_ptr<OutputFunction> VibrationTool::output(const std::string& name) const {
+  if (name == "force") return std::make_shared<BondVariableOutput>(id(), BondVariableOutput::Which::Effort);
+  if (name == "power") return std::make_shared<DeliveredPower>(id());
+  unknown_output(name, {"force", "power"});
+}
+
+void register_vibration_tool() {
+  ComponentInfo info;
+  info.type = "VibrationTool";
+  info.summary = "Downhole vibration generator: lateral force F(t) = mean_force + amplitude sin(2 pi frequency t + phase) "
+                 "at a span point (an effort source).";
+  const double inf = 1e300;
+  info.parameters = {
+      {"amplitude", "N", "force amplitude F0", std::nullopt, 0, inf},
+      {"frequency", "Hz", "excitation frequency f", std::nullopt, 0, inf},
+      {"phase", "rad", "phase phi at t = 0", 0.0},
+      {"mean_force", "N", "constant part of the force", 0.0},
+  };
+  info.ports = {{"port", "an Se whose effort is F(t); connect it into a span point: <connect from=\"tool.port\" "
+                         "to=\"span.point\"/> (then F > 0 pushes the point toward +w)"}};
+  info.outputs = {
+      {"force", "N", "F(t), the source's effort"},
+      {"power", "W", "power delivered into the string, F(t) times the point velocity"},
+  };
+  register_component(std::move(info), [](const ComponentArgs& a) { return std::make_unique<VibrationTool>(a); });
+}
+
+}  // namespace drillbond::components

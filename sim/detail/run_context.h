@@ -1,0 +1,83 @@
+#pragma once
+// Internal: bookkeeping shared by all backends (output schedule, RHS counting, stop conditions).
+// Not part of the public API.
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "graph/ode_system.h"
+#include "sim/integrator.h"
+
+namespace drillbond::sim_detail {
+
+class RunContext {
+ public:
+  RunContext(OdeSystem& system, const IntegratorSettings& settings, const Observer& observer,
+             const std::atomic<bool>* interrupt);
+
+  OdeSystem& sys;
+  const IntegratorSettings& set;
+  const Observer& obs;
+  const std::atomic<bool>* interrupt;
+  const std::size_t n;  // state size
+  const std::size_t m;  // number of event functions that are localised (0 if localisation off)
+  const long K;         // output intervals; observer is called for k = 0..K
+
+  // --- right-hand side, counted -------------------------------------------------------------
+  void rhs(double t, const double* x, double* xdot) {
+    ++stats.rhs_evaluations;
+    sys.derivatives(t, x, xdot);
+    if (bad_deriv_index_ < 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(xdot[i])) {
+          bad_deriv_index_ = static_cast<long>(i);
+          bad_deriv_time_ = t;
+          break;
+        }
+      }
+    }
+  }
+
+  // --- output schedule ----------------------------------------------------------------------
+  double output_time(long k) const { return k >= K ? set.t_end : set.t_start + static_cast<double>(k) * set.dt_out; }
+  bool outputs_done() const { return next_k_ > K; }
+  long next_k() const { return next_k_; }
+  double next_output_time() const { return output_time(next_k_); }
+  // Calls the observer for the next output time with state x. Returns false if the run must stop.
+  bool emit(const double* x);
+
+  // --- stop conditions ----------------------------------------------------------------------
+  // Checks x for NaN/Inf (stop -> NonFiniteState) and the interrupt flag. Returns false to stop.
+  bool after_step(double t, const double* x);
+  // The backend failed at time t (step size underflow, too many failures, exception ...).
+  // Reported as NonFiniteState if a derivative evaluation produced NaN/Inf, else AccuracyFailure.
+  void fail(double t, const std::string& what);
+  void stop(StopReason reason, double t, std::string message);
+  bool stopped() const { return stopped_; }
+
+  RunOutcome finish();  // fills stats, t_stop for completed runs
+
+  IntegratorStats stats;
+  double last_time = 0;  // time of the last accepted step (for t_stop)
+
+ private:
+  long next_k_ = 0;
+  bool stopped_ = false;
+  RunOutcome outcome_;
+  long bad_deriv_index_ = -1;
+  double bad_deriv_time_ = 0;
+};
+
+// Backends. Each runs the whole integration; they return normally after ctx.stop()/completion.
+void run_simbody(RunContext& ctx);
+void run_odeint(RunContext& ctx);
+// CVODE lives in a bundled object with SUNDIALS linked in and localised, because SimTKmath exports
+// an old SUNDIALS (CPodes) N_Vector API under the same symbol names (see sim/CMakeLists.txt).
+extern "C" void drillbond_sim_run_cvode(RunContext* ctx);
+inline void run_cvode(RunContext& ctx) { drillbond_sim_run_cvode(&ctx); }
+
+std::string format_time(double t);
+
+}  // namespace drillbond::sim_detail

@@ -1,0 +1,63 @@
+#pragma once
+// Time integration of a drillbond::OdeSystem with a choice of backends (Simbody SimTKmath,
+// Boost.Odeint, SUNDIALS CVODE) behind one function. See docs/integrators.md.
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "graph/ode_system.h"
+
+namespace drillbond {
+
+struct IntegratorSettings {
+  std::string method = "rk-merson";  // one of integrator_catalog()[i].name
+  double accuracy = 1e-6;            // relative and absolute tolerance, in (0, 1)
+  double max_step = 0;               // 0 = no limit
+  double initial_step = 0;           // 0 = backend chooses
+  bool localize_events = true;       // localise sign changes of OdeSystem::event_functions
+  double t_start = 0, t_end = 1, dt_out = 0.01;
+};
+
+struct IntegratorStats {
+  std::string method;
+  long steps = 0;            // accepted steps
+  long rhs_evaluations = 0;  // calls of OdeSystem::derivatives (counted by us in every backend)
+  long failed_steps = 0;     // rejected step attempts where the backend reports them
+  long events = 0;           // localised zero crossings of event functions
+  double wall_seconds = 0;
+};
+
+enum class StopReason { Completed, NonFiniteState, AccuracyFailure, Interrupted, ObserverStopped };
+
+struct RunOutcome {
+  StopReason reason = StopReason::Completed;
+  double t_stop = 0;
+  std::string message;
+  IntegratorStats stats;
+};
+
+// Called at t_k = t_start + k*dt_out, k = 0..K-1, and at t_K = t_end, with the state at that time.
+// Return false to stop the run. The pointer is only valid during the call.
+using Observer = std::function<bool(double t, const double* x)>;
+
+// Integrates `system` from settings.t_start to settings.t_end. Throws std::invalid_argument for bad
+// settings or an unknown method name; every other failure is reported in the RunOutcome.
+// `interrupt` (may be null) is polled after every step.
+RunOutcome integrate(OdeSystem& system, const IntegratorSettings& settings, const Observer& observer,
+                     const std::atomic<bool>* interrupt = nullptr);
+
+struct IntegratorInfo {
+  std::string name, backend, description;
+  bool stiff = false;
+};
+
+// Every accepted method name.
+const std::vector<IntegratorInfo>& integrator_catalog();
+
+// Number of output intervals K for the settings (the observer is called K+1 times on a full run).
+long output_interval_count(const IntegratorSettings& settings);
+
+const char* to_string(StopReason reason);
+
+}  // namespace drillbond

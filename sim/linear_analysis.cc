@@ -1,0 +1,144 @@
+#include "sim/linear_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+namespace drillbond {
+
+Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
+  const std::size_t n = system.state_size();
+  if (static_cast<std::size_t>(x.size()) != n)
+    throw std::invalid_argument("linearize: state vector has size " + std::to_string(x.size()) + ", system has " +
+                                std::to_string(n) + " states");
+  // Row-major full Jacobian.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, n);
+  Linearization lin;
+  lin.analytic = n > 0 && system.analytic_jacobian(t, x.data(), J.data());
+  if (!lin.analytic && n > 0) {
+    Eigen::VectorXd xp = x, fp(n), fm(n);
+    const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
+    for (std::size_t j = 0; j < n; ++j) {
+      const double xj = x[j];
+      const double h = sqrt_eps * std::max(1.0, std::fabs(xj));
+      xp[j] = xj + h;
+      const double hp = xp[j] - xj;  // the increment actually represented
+      system.derivatives(t, xp.data(), fp.data());
+      xp[j] = xj - h;
+      const double hm = xj - xp[j];
+      system.derivatives(t, xp.data(), fm.data());
+      xp[j] = xj;
+      J.col(j) = (fp - fm) / (hp + hm);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!system.is_quadrature_state(i)) lin.state_index.push_back(i);
+  const auto r = static_cast<Eigen::Index>(lin.state_index.size());
+  lin.A.resize(r, r);
+  for (Eigen::Index a = 0; a < r; ++a)
+    for (Eigen::Index b = 0; b < r; ++b)
+      lin.A(a, b) = J(static_cast<Eigen::Index>(lin.state_index[a]), static_cast<Eigen::Index>(lin.state_index[b]));
+  return lin;
+}
+
+Eigen::MatrixXd jacobian(OdeSystem& system, double t, const Eigen::VectorXd& x) { return linearize(system, t, x).A; }
+
+const char* to_string(ModeKind kind) {
+  switch (kind) {
+    case ModeKind::Oscillatory: return "oscillatory";
+    case ModeKind::Overdamped: return "overdamped";
+    case ModeKind::Unstable: return "unstable";
+    case ModeKind::Neutral: return "neutral";
+  }
+  return "?";
+}
+
+std::vector<Mode> modes_from_matrix(const Eigen::MatrixXd& A, double relative_tolerance) {
+  if (A.rows() != A.cols()) throw std::invalid_argument("modes_from_matrix: matrix must be square");
+  std::vector<Mode> modes;
+  if (A.rows() == 0) return modes;
+  if (!A.allFinite()) throw std::invalid_argument("modes_from_matrix: matrix has non-finite entries");
+
+  const double two_pi = 2 * std::numbers::pi;
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double scale = std::max(A.norm(), std::numeric_limits<double>::min());
+  // tol: real parts / imaginary parts below this are treated as zero.
+  const double tol = relative_tolerance * scale;
+  // tol_zero: |lambda| below this is a neutral (rigid-body / integrator) mode. A defective zero
+  // eigenvalue (free rigid-body mode: Jordan block) is computed as +-O(sqrt(eps*|A|)).
+  const double tol_zero = std::max(tol, 10 * std::sqrt(eps * scale));
+
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("modes_from_matrix: eigenvalue computation failed");
+  const Eigen::VectorXcd ev = es.eigenvalues();
+
+  std::vector<double> reals;
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const std::complex<double> l = ev[i];
+    if (std::fabs(l.imag()) <= tol) {
+      reals.push_back(l.real());
+      continue;
+    }
+    if (l.imag() < 0) continue;  // the conjugate partner represents the pair
+    Mode md;
+    md.eigenvalue = l;
+    md.oscillatory = true;
+    const double mag = std::abs(l);
+    md.frequency_hz = mag / two_pi;
+    md.damping_ratio = -l.real() / mag;
+    md.kind = l.real() > tol ? ModeKind::Unstable : (mag <= tol_zero ? ModeKind::Neutral : ModeKind::Oscillatory);
+    modes.push_back(md);
+  }
+
+  // Real eigenvalues. A pair +a, -a (undamped mode with negative stiffness, i.e. buckled) becomes a
+  // single Unstable entry with eigenvalue +a; the -a partner is merged into it.
+  std::sort(reals.begin(), reals.end());
+  std::vector<bool> used(reals.size(), false);
+  for (std::size_t i = 0; i < reals.size(); ++i) {
+    const double l = reals[i];
+    if (l <= tol_zero) continue;
+    // Find an unused -a partner.
+    std::size_t best = reals.size();
+    double best_err = 0;
+    for (std::size_t j = 0; j < reals.size(); ++j) {
+      if (used[j] || reals[j] >= -tol_zero) continue;
+      const double err = std::fabs(reals[j] + l);
+      if (err <= 1e-6 * l + tol && (best == reals.size() || err < best_err)) {
+        best = j;
+        best_err = err;
+      }
+    }
+    if (best != reals.size()) used[best] = true;
+  }
+  for (std::size_t i = 0; i < reals.size(); ++i) {
+    if (used[i]) continue;
+    const double l = reals[i];
+    Mode md;
+    md.eigenvalue = {l, 0.0};
+    md.oscillatory = false;
+    md.frequency_hz = std::fabs(l) / two_pi;
+    if (std::fabs(l) <= tol_zero) {
+      md.kind = ModeKind::Neutral;
+      md.damping_ratio = 0;
+    } else if (l > 0) {
+      md.kind = ModeKind::Unstable;
+      md.damping_ratio = -1;
+    } else {
+      md.kind = ModeKind::Overdamped;
+      md.damping_ratio = 1;
+    }
+    modes.push_back(md);
+  }
+
+  std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
+    if (a.frequency_hz != b.frequency_hz) return a.frequency_hz < b.frequency_hz;
+    return a.eigenvalue.real() > b.eigenvalue.real();
+  });
+  return modes;
+}
+
+}  // namespace drillbond

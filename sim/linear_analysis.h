@@ -1,0 +1,44 @@
+#pragma once
+// Linearisation of an OdeSystem about a state and classification of its eigen-modes.
+// Conventions: docs/integrators.md, section "Linear analysis".
+#include <complex>
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "graph/ode_system.h"
+
+namespace drillbond {
+
+struct Linearization {
+  Eigen::MatrixXd A;                     // df/dx with quadrature states removed (rows and columns)
+  std::vector<std::size_t> state_index;  // A's row/column r corresponds to OdeSystem state state_index[r]
+  bool analytic = false;                 // true if OdeSystem::analytic_jacobian supplied the matrix
+};
+
+// df/dx at (t, x): OdeSystem::analytic_jacobian if it returns true, else central differences with
+// h_i = sqrt(eps) * max(1, |x_i|). Quadrature states are removed.
+Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x);
+
+// The same matrix only (quadrature states removed).
+Eigen::MatrixXd jacobian(OdeSystem& system, double t, const Eigen::VectorXd& x);
+
+enum class ModeKind { Oscillatory, Overdamped, Unstable, Neutral };
+
+struct Mode {
+  ModeKind kind;
+  double frequency_hz;             // |lambda| / (2 pi): undamped natural frequency for a pair
+  double damping_ratio;            // -Re(lambda) / |lambda|  (+1 / -1 for real decaying / growing)
+  std::complex<double> eigenvalue;  // the member with Im >= 0 of a pair; for a merged +-a pair, +a
+  bool oscillatory;                // complex-conjugate pair
+};
+
+// One entry per complex-conjugate pair and per real eigenvalue (a real pair +-a is merged into one
+// Unstable entry), sorted by frequency_hz ascending (ties: Unstable/Neutral first by real part).
+// `relative_tolerance` scales the thresholds with the matrix norm (see docs).
+std::vector<Mode> modes_from_matrix(const Eigen::MatrixXd& A, double relative_tolerance = 1e-9);
+
+const char* to_string(ModeKind kind);
+
+}  // namespace drillbond

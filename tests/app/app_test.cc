@@ -1,0 +1,337 @@
+// The drillbond command line, run as a separate process: sweep, merge, simulate (cases, plots,
+// failure handling) and exit codes.
+#include <gtest/gtest.h>
+#include <tinyxml2.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+#include "app/sweep.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBinary = DRILLBOND_BINARY_DIR "/app/drillbond";
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class AppTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("drillbond_app_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  Result run(const std::string& args) {
+    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = "'" + kBinary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  std::string p(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+
+  fs::path dir_;
+};
+
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> c;
+    std::string cur;
+    for (char ch : l) {
+      if (ch == ',') { c.push_back(cur); cur.clear(); }
+      else cur += ch;
+    }
+    c.push_back(cur);
+    return c;
+  };
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) { header = split(line); continue; }
+    const auto c = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < c.size(); ++k) row[header[k]] = c[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string last_line(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  const auto nl = t.rfind('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+const char* kMassSpring = R"(<model name="ms">
+  <parameter name="M" value="2" unit="kg"/>
+  <parameter name="K" value="100" unit="N/m"/>
+  <element id="m" type="I" inertance="M"/>
+  <element id="k" type="C" stiffness="K"/>
+  <element id="j" type="1"/>
+  <bond from="j" to="m"/><bond from="j" to="k"/>
+  <probe name="x" element="k" quantity="state" unit="m"/>
+</model>
+)";
+
+// Damped oscillator released from x0 at rest, with two cases and two plots.
+const char* kDamped = R"(<model name="damped">
+  <parameter name="M" value="1" unit="kg"/>
+  <parameter name="K" value="100" unit="N/m"/>
+  <parameter name="R" value="0.4" unit="N s/m"/>
+  <parameter name="X0" value="0.1" unit="m"/>
+  <element id="m" type="I" inertance="M"/>
+  <element id="k" type="C" stiffness="K" q0="X0"/>
+  <element id="r" type="R" resistance="R"/>
+  <element id="j" type="1"/>
+  <bond from="j" to="m"/><bond from="j" to="k"/><bond from="j" to="r"/>
+  <probe name="x" element="k" quantity="state" unit="m"/>
+  <probe name="v" element="m" quantity="flow" unit="m/s"/>
+  <simulation t_end="1" dt_out="0.005" integrator="rk-merson" accuracy="1e-10"/>
+  <case name="soft"><set name="K" value="50"/></case>
+  <case name="stiff"><set name="K" value="K*2"/></case>
+  <plot name="position" y="x" title="Position"/>
+  <plot name="overlay" y="x" cases="all" title="Position of every case"/>
+</model>
+)";
+
+// A cubic spring: s = 1 hardening (fine), s = -1 softening without bound (blows up in ~2 ms).
+const char* kCubic = R"(<model name="cubic">
+  <parameter name="s" value="1"/>
+  <element id="m" type="I" inertance="1"/>
+  <element id="k" type="C" effort="s*q^3*1e6" q0="1"/>
+  <element id="j" type="1"/>
+  <bond from="j" to="m"/><bond from="j" to="k"/>
+  <probe name="x" element="k" quantity="state"/>
+  <simulation t_end="0.05" dt_out="0.001" accuracy="1e-6"/>
+</model>
+)";
+
+}  // namespace
+
+TEST(SweepGrid, RangesAndPoints) {
+  drillbond::app::SweepRange r;
+  EXPECT_EQ(drillbond::app::parse_range("K=100:400:4", r), "");
+  EXPECT_EQ(r.values(), (std::vector<double>{100, 200, 300, 400}));
+  EXPECT_EQ(drillbond::app::parse_range("K=7:9:1", r), "");
+  EXPECT_EQ(r.values(), std::vector<double>{7});
+  EXPECT_NE(drillbond::app::parse_range("WOB=0:400e3", r), "");
+  EXPECT_NE(drillbond::app::parse_range("WOB=0:400e3:0", r), "");
+  EXPECT_NE(drillbond::app::parse_range("WOB=a:400e3:3", r), "");
+  EXPECT_NE(drillbond::app::parse_range("WOB=0:400e3:2.5", r), "");
+  std::vector<drillbond::app::SweepRange> g(2);
+  drillbond::app::parse_range("A=0:1:2", g[0]);
+  drillbond::app::parse_range("B=10:30:3", g[1]);
+  EXPECT_EQ(drillbond::app::grid_size(g), 6u);
+  EXPECT_EQ(drillbond::app::grid_point(g, 0), (std::vector<double>{0, 10}));
+  EXPECT_EQ(drillbond::app::grid_point(g, 2), (std::vector<double>{0, 30}));  // first range slowest
+  EXPECT_EQ(drillbond::app::grid_point(g, 4), (std::vector<double>{1, 20}));
+  int k = 0, n = 0;
+  EXPECT_EQ(drillbond::app::parse_shard("2/3", k, n), "");
+  EXPECT_EQ(k, 2);
+  EXPECT_EQ(n, 3);
+  EXPECT_NE(drillbond::app::parse_shard("0/3", k, n), "");
+  EXPECT_NE(drillbond::app::parse_shard("4/3", k, n), "");
+  EXPECT_NE(drillbond::app::parse_shard("x", k, n), "");
+}
+
+TEST_F(AppTest, ModesSweepMatchesClosedForm) {
+  write("ms.xml", kMassSpring);
+  const auto r = run("sweep " + p("ms.xml") + " --range K=100:400:4 --analysis modes -j 2 -o " + p("out") + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv(dir_ / "out/sweep.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].at("point"), std::to_string(i));
+    const double K = std::stod(rows[i].at("K"));
+    EXPECT_DOUBLE_EQ(K, 100.0 + 100.0 * static_cast<double>(i));
+    const double f = std::sqrt(K / 2.0) / (2 * M_PI);
+    EXPECT_NEAR(std::stod(rows[i].at("f1_hz")), f, 1e-9 * f);
+    EXPECT_NEAR(std::stod(rows[i].at("zeta1")), 0.0, 1e-9);
+    EXPECT_EQ(rows[i].at("kind1"), "oscillatory");
+    EXPECT_EQ(rows[i].at("f2_hz"), "");  // one mode only: empty cells
+    EXPECT_EQ(rows[i].at("kind5"), "");
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out/sweep.partial.csv"));
+  // One range: the frequency plot, with the range name on the x axis.
+  ASSERT_TRUE(fs::exists(dir_ / "out/sweep_frequencies.svg"));
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile((dir_ / "out/sweep_frequencies.svg").c_str()), tinyxml2::XML_SUCCESS);
+}
+
+TEST_F(AppTest, ShardsMergeToTheFullSweep) {
+  write("ms.xml", kMassSpring);
+  const std::string common = "sweep " + p("ms.xml") + " --range K=100:400:7 --range M=1:2:2 --quiet -o " + p("out");
+  ASSERT_EQ(run(common + " -j 1").code, 0);
+  ASSERT_EQ(run(common + " -j 2 --shard 1/2").code, 0);
+  ASSERT_EQ(run(common + " -j 3 --shard 2/2").code, 0);
+  const auto full = read_csv(dir_ / "out/sweep.csv");
+  ASSERT_EQ(full.size(), 14u);
+  EXPECT_EQ(full[1].at("K"), "100");  // row-major: the last range is fastest
+  EXPECT_EQ(full[1].at("M"), "2");
+  EXPECT_EQ(read_csv(dir_ / "out/sweep.shard-1-of-2.csv").size(), 7u);
+
+  const auto m = run("merge " + p("out/sweep.shard-2-of-2.csv") + " " + p("out/sweep.shard-1-of-2.csv") + " -o " + p("merged.csv"));
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_EQ(slurp(dir_ / "merged.csv"), slurp(dir_ / "out/sweep.csv"));
+
+  // Duplicates are an error naming the point and both files.
+  const auto d = run("merge " + p("out/sweep.shard-1-of-2.csv") + " " + p("out/sweep.shard-1-of-2.csv") + " -o " + p("dup.csv"));
+  EXPECT_EQ(d.code, 1);
+  EXPECT_NE(d.err.find("point 0"), std::string::npos) << d.err;
+  EXPECT_NE(d.err.find("sweep.shard-1-of-2.csv"), std::string::npos) << d.err;
+  EXPECT_FALSE(fs::exists(dir_ / "dup.csv"));
+
+  // A different header (here: other --modes) is an error naming the file.
+  ASSERT_EQ(run(common + " --modes 3 -o " + p("other") + " --shard 2/2").code, 0);
+  const auto h = run("merge " + p("out/sweep.shard-1-of-2.csv") + " " + p("other/sweep.shard-2-of-2.csv") + " -o " + p("bad.csv"));
+  EXPECT_EQ(h.code, 1);
+  EXPECT_NE(h.err.find("other/sweep.shard-2-of-2.csv"), std::string::npos) << h.err;
+
+  // Gaps: a warning, the file is still written.
+  const auto g = run("merge " + p("out/sweep.shard-1-of-2.csv") + " -o " + p("gaps.csv"));
+  EXPECT_EQ(g.code, 0);
+  EXPECT_NE(g.err.find("missing"), std::string::npos) << g.err;
+  EXPECT_EQ(read_csv(dir_ / "gaps.csv").size(), 7u);
+}
+
+TEST_F(AppTest, SimulateSweepMetrics) {
+  write("d.xml", kDamped);
+  const auto r = run("sweep " + p("d.xml") + " --analysis simulate --range R=0.2:0.6:3 --metric peak=max_abs(x) "
+                     "--metric last=final(x) -j 2 -q -o " + p("out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv(dir_ / "out/sweep.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const double M = 1, K = 100, x0 = 0.1, t = 1.0;
+  for (const auto& row : rows) {
+    const double R = std::stod(row.at("R"));
+    EXPECT_NEAR(std::stod(row.at("peak")), x0, 1e-9);
+    const double wn = std::sqrt(K / M), zeta = R / (2 * std::sqrt(K * M)), wd = wn * std::sqrt(1 - zeta * zeta);
+    const double expected = x0 * std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
+    // accuracy 1e-10 per step; a few hundred steps over 1.6 periods: 1e-7 of x0 is generous.
+    EXPECT_NEAR(std::stod(row.at("last")), expected, 1e-7 * x0) << "R = " << R;
+    EXPECT_EQ(row.at("status"), "complete");
+    EXPECT_GT(std::stol(row.at("steps")), 0);
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "out/sweep_peak.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/sweep_last.svg"));
+
+  // Default metrics: max_abs of every probe.
+  ASSERT_EQ(run("sweep " + p("d.xml") + " --analysis simulate --range K=100:100:1 -q -o " + p("def")).code, 0);
+  const auto def = read_csv(dir_ / "def/sweep.csv");
+  ASSERT_EQ(def.size(), 1u);
+  EXPECT_NEAR(std::stod(def[0].at("max_abs_x")), x0, 1e-9);
+  EXPECT_TRUE(def[0].count("max_abs_v"));
+}
+
+TEST_F(AppTest, SimulateCasesAndPlots) {
+  write("d.xml", kDamped);
+  const auto r = run("simulate " + p("d.xml") + " -q -o " + p("all"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const std::string c : {"soft", "stiff"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "all" / c / "results.csv")) << c;
+    EXPECT_TRUE(fs::exists(dir_ / "all" / c / "energy.csv")) << c;
+    EXPECT_TRUE(fs::exists(dir_ / "all" / c / "run.json")) << c;
+    const auto rows = read_csv(dir_ / "all" / c / "results.csv");
+    EXPECT_EQ(rows.size(), 201u);
+    EXPECT_TRUE(rows.front().count("time") && rows.front().count("x") && rows.front().count("v"));
+    ASSERT_TRUE(fs::exists(dir_ / "all" / c / "position.svg")) << c;
+  }
+  // The overlay plot: parses as XML, has the curves, and names each case in the legend.
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile((dir_ / "all/overlay.svg").c_str()), tinyxml2::XML_SUCCESS);
+  const std::string svg = slurp(dir_ / "all/overlay.svg");
+  EXPECT_NE(svg.find("soft"), std::string::npos);
+  EXPECT_NE(svg.find("stiff"), std::string::npos);
+  int curves = 0;
+  std::vector<const tinyxml2::XMLElement*> stack{doc.RootElement()};
+  while (!stack.empty()) {
+    const auto* e = stack.back();
+    stack.pop_back();
+    const std::string tag = e->Name();
+    const char* d = e->Attribute(tag == "path" ? "d" : "points");
+    if ((tag == "path" || tag == "polyline") && d && std::string(d).size() > 400) ++curves;  // long: a data curve
+    for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+  EXPECT_GE(curves, 2);
+
+  const auto one = run("simulate " + p("d.xml") + " -q --case stiff -o " + p("one"));
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_TRUE(fs::exists(dir_ / "one/stiff/results.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "one/soft"));
+  EXPECT_EQ(run("simulate " + p("d.xml") + " -q --case nope -o " + p("none")).code, 1);
+}
+
+TEST_F(AppTest, FailedRerunKeepsPreviousResults) {
+  write("c.xml", kCubic);
+  ASSERT_EQ(run("simulate " + p("c.xml") + " -q -o " + p("out")).code, 0);
+  const std::string before = slurp(dir_ / "out/results.csv");
+  ASSERT_FALSE(before.empty());
+  const auto r = run("simulate " + p("c.xml") + " -q --set s=-1 -o " + p("out"));
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_EQ(slurp(dir_ / "out/results.csv"), before);
+  ASSERT_TRUE(fs::exists(dir_ / "out/results.csv.partial"));
+  EXPECT_EQ(last_line(slurp(dir_ / "out/results.csv.partial")).rfind("# PARTIAL", 0), 0u);
+  EXPECT_TRUE(fs::exists(dir_ / "out/run.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/run.partial.json"));
+}
+
+TEST_F(AppTest, BadCommandLinesAndModels) {
+  write("ms.xml", kMassSpring);
+  const std::string sweep = "sweep " + p("ms.xml") + " -q -o " + p("out");
+  for (const std::string bad : {"WOB=0:400e3", "K=1:2:0", "K=a:2:3", "K1:2:3"}) {
+    const auto r = run(sweep + " --range " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  }
+  for (const std::string bad : {"0/3", "4/3", "x"}) {
+    const auto r = run(sweep + " --range K=1:2:3 --shard " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find("K/N"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis simulate --metric peak=maxabs(x)").code, 2);
+  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis simulate --metric peak=max_abs(nope)").code, 2);
+  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis eigen").code, 2);
+  const auto u = run(sweep + " --range WOB=0:400e3:3");
+  EXPECT_EQ(u.code, 1);
+  EXPECT_NE(u.err.find("WOB"), std::string::npos) << u.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out/sweep.csv"));
+}

@@ -1,0 +1,158 @@
+// Beam finite elements against closed forms: Blevins, "Formulas for Natural Frequency and Mode
+// Shape" (1979), table 8-1 (pinned-pinned (n pi)^2, clamped-free beta_1 L = 1.87510, pinned-free
+// beta_1 L = 3.92660 plus a rigid rotation); Timoshenko & Gere for P_n; continuous beams over n equal
+// simply supported spans have the single-span fundamental (antisymmetric mode, zero moment at supports).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "components/beam_fe.h"
+
+namespace fe = drillbond::components::fe;
+
+namespace {
+constexpr double pi = std::numbers::pi;
+// 8 in x 2 13/16 in collar.
+const fe::BeamSection kCollar = fe::tube_section(20.0, 210e9, 7850.0, 0.2032, 0.0714);
+const double kEI = kCollar.bending_stiffness, kMu = kCollar.mass_per_length;
+
+fe::BeamModel span(double L, int elements, fe::EndCondition bit = fe::EndCondition::Pinned,
+                   fe::EndCondition top = fe::EndCondition::Pinned) {
+  fe::BeamModel m;
+  auto s = kCollar;
+  s.length = L;
+  m.sections = {s};
+  m.bit = bit;
+  m.top = top;
+  m.elements_per_span = elements;
+  return m;
+}
+double omega_pp(int n, double L) { return std::pow(n * pi / L, 2) * std::sqrt(kEI / kMu); }
+double w_hz(double beta_l, double L) { return beta_l * beta_l / (L * L) * std::sqrt(kEI / kMu) / (2 * pi); }
+}  // namespace
+
+TEST(BeamFe, PinnedPinnedMatchesClosedForm) {
+  const double L = 20.0;
+  const auto modes = fe::solve_beam(span(L, 20), 5);
+  for (int n = 1; n <= 5; ++n) {
+    const double exact = omega_pp(n, L) / (2 * pi);
+    EXPECT_NEAR(modes.frequency_hz(static_cast<std::size_t>(n - 1)), exact, 2e-3 * exact) << "mode " << n;
+  }
+  EXPECT_LT(std::fabs(modes.frequency_hz(0) / (omega_pp(1, L) / (2 * pi)) - 1), 1e-4);
+  // Shape sin(pi s / L) scaled to 1, modal mass mu L / 2, participation 8 / pi^2.
+  for (double s : {1.3, 5.0, 10.0, 17.7}) EXPECT_NEAR(modes.shape(0, s), std::sin(pi * s / L), 1e-4);
+  EXPECT_NEAR(modes.slope(0, 3.0), pi / L * std::cos(pi * 3.0 / L), 1e-4 * pi / L);
+  EXPECT_NEAR(modes.modal_mass(0), kMu * L / 2, 1e-5 * kMu * L);
+  EXPECT_NEAR(modes.participation(0), 8 / (pi * pi), 1e-5);
+  EXPECT_NEAR(modes.participation(1), 0.0, 1e-10);
+  EXPECT_NEAR(modes.participation(2), 8 / (9 * pi * pi), 1e-4);
+  RecordProperty("f1_hz", std::to_string(modes.frequency_hz(0)));
+}
+
+TEST(BeamFe, ConvergesWithElementCount) {
+  const double L = 20.0, exact = omega_pp(1, L) / (2 * pi);
+  double prev = 1e9;
+  for (int ne : {2, 4, 8, 20}) {
+    const double err = std::fabs(fe::solve_beam(span(L, ne), 1).frequency_hz(0) / exact - 1);
+    EXPECT_LT(err, prev) << ne << " elements";
+    prev = err;
+  }
+  EXPECT_LT(prev, 1e-4);
+  EXPECT_GT(fe::solve_beam(span(L, 20), 1).frequency_hz(0), exact);  // consistent mass: from above
+}
+
+TEST(BeamFe, AxialLoadFollowsEulerFactor) {
+  // w_n^2 = w_n0^2 (1 - P/P_n), P_n = n^2 pi^2 EI / L^2; P compression = -N.
+  const double L = 20.0, Pcr = pi * pi * kEI / (L * L);
+  for (double P : {-200e3, 100e3, 0.8 * Pcr, 1.5 * Pcr}) {
+    auto m = span(L, 40);
+    m.axial_force = [P](double) { return -P; };
+    const auto modes = fe::solve_beam(m, 3);
+    for (int n = 1; n <= 3; ++n) {
+      const double w2 = omega_pp(n, L) * omega_pp(n, L) * (1 - P / (n * n * Pcr));
+      EXPECT_NEAR(modes.omega_squared(static_cast<std::size_t>(n - 1)), w2, 1e-4 * omega_pp(n, L) * omega_pp(n, L))
+          << "P = " << P << " mode " << n;
+    }
+  }
+}
+
+TEST(BeamFe, ContinuousEqualSpans) {
+  const double l = 10.0, f1 = omega_pp(1, l) / (2 * pi);
+  for (int spans : {2, 3}) {
+    auto m = span(l * spans, 20);
+    for (int k = 1; k < spans; ++k) m.pinned_at.push_back(k * l);
+    const auto modes = fe::solve_beam(m, static_cast<std::size_t>(spans + 1));
+    EXPECT_NEAR(modes.frequency_hz(0), f1, 1e-4 * f1) << spans << " spans";
+    EXPECT_NEAR(modes.shape(0, l), 0.0, 1e-12);  // supports stay put
+    if (spans == 2) {
+      // Second mode: each half pinned-(clamped by symmetry), beta l = 3.92660: ratio 1.5622.
+      EXPECT_NEAR(modes.frequency_hz(1), w_hz(3.92660, l), 1e-4 * w_hz(3.92660, l));
+      EXPECT_NEAR(modes.frequency_hz(1) / modes.frequency_hz(0), std::pow(3.92660 / pi, 2), 2e-4);
+    }
+  }
+}
+
+TEST(BeamFe, CantileverAndPinnedFree) {
+  const double L = 20.0;
+  const auto cf = fe::solve_beam(span(L, 20, fe::EndCondition::Fixed, fe::EndCondition::Free), 2);
+  EXPECT_NEAR(cf.frequency_hz(0), w_hz(1.87510, L), 1e-5 * w_hz(1.87510, L));
+  EXPECT_NEAR(cf.frequency_hz(1), w_hz(4.69409, L), 1e-4 * w_hz(4.69409, L));
+  const auto pf = fe::solve_beam(span(L, 20, fe::EndCondition::Pinned, fe::EndCondition::Free), 2);
+  EXPECT_NEAR(pf.frequency_hz(0), 0.0, 1e-5 * w_hz(3.92660, L));  // rigid rotation about the pin
+  EXPECT_NEAR(pf.shape(0, L / 2), 0.5, 1e-9);
+  EXPECT_NEAR(pf.frequency_hz(1), w_hz(3.92660, L), 1e-4 * w_hz(3.92660, L));
+}
+
+TEST(BeamFe, SpringSupportStiffensAndRigidLimitPins) {
+  const double l = 10.0;
+  auto m = span(2 * l, 20);
+  m.springs.push_back({l, 1e12});
+  const auto stiff = fe::solve_beam(m, 1);
+  EXPECT_NEAR(stiff.frequency_hz(0), omega_pp(1, l) / (2 * pi), 1e-3 * omega_pp(1, l));
+  m.springs[0].second = 0.0;
+  EXPECT_NEAR(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 2 * l) / (2 * pi), 1e-4 * omega_pp(1, 2 * l));
+}
+
+TEST(BeamFe, SectionsChangeStiffness) {
+  // Two sections of the same data behave as one; a stiffer upper half raises f1.
+  fe::BeamModel m = span(20.0, 20);
+  auto a = kCollar, b = kCollar;
+  a.length = b.length = 10.0;
+  m.sections = {a, b};
+  EXPECT_NEAR(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 20.0) / (2 * pi), 1e-4 * omega_pp(1, 20.0));
+  m.sections[1] = fe::tube_section(10.0, 210e9, 7850.0, 0.2286, 0.0714);
+  EXPECT_GT(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 20.0) / (2 * pi));
+}
+
+TEST(BeamFe, ParticipationSumsToOneOverAllModes) {
+  const auto all = fe::solve_beam(span(20.0, 20, fe::EndCondition::Free, fe::EndCondition::Free), 0);
+  EXPECT_NEAR(all.participation_sum(all.size()), 1.0, 1e-10);  // no supports: complete
+  const auto pp = fe::solve_beam(span(20.0, 40), 0);
+  EXPECT_GT(pp.participation_sum(pp.size()), 0.99);
+  EXPECT_LT(pp.participation_sum(pp.size()), 1.0);
+}
+
+TEST(BeamFe, AxialForceProfileHandValues) {
+  // 8 in x 2 13/16 in collar: A = 0.028426 m^2; w_b = (7850 - 1200) 9.80665 A = 1853.8 N/m.
+  auto sec = kCollar;
+  sec.length = 200.0;
+  const fe::AxialForceProfile p(100e3, 7850.0, 1200.0, {sec}, 3000.0);
+  const double A = pi * (0.2032 * 0.2032 - 0.0714 * 0.0714) / 4, wb = 6650.0 * 9.80665 * A;
+  EXPECT_NEAR(wb, 1853.8, 0.1);
+  EXPECT_NEAR(p.effective(0.0), -100e3, 1e-6);
+  EXPECT_NEAR(p.effective(10.0), -100e3 + 10 * wb, 1e-6);
+  EXPECT_NEAR(p.neutral_point(), 100e3 / wb, 1e-9);  // 53.94 m
+  EXPECT_NEAR(p.effective(p.neutral_point()), 0.0, 1e-6);
+  // True force at the bit: -WOB - p_bit A (pressure on the bottom end area); p_bit = 35.30 MPa.
+  EXPECT_NEAR(p.true_force(0.0), -100e3 - 1200 * 9.80665 * 3000 * A, 1e-6);
+  EXPECT_NEAR(p.true_force(10.0) - p.true_force(0.0), 7850 * 9.80665 * A * 10, 1e-6);  // true weight
+  // Two sections: the slope changes at the joint.
+  auto top = fe::tube_section(100.0, 210e9, 7850.0, 0.1651, 0.0714);
+  auto bot = sec;
+  bot.length = 20.0;
+  const fe::AxialForceProfile q(100e3, 7850.0, 1200.0, {bot, top});
+  const double wb2 = 6650.0 * 9.80665 * top.area;
+  EXPECT_NEAR(q.effective(30.0), -100e3 + 20 * wb + 10 * wb2, 1e-6);
+  EXPECT_NEAR(q.neutral_point(), 20 + (100e3 - 20 * wb) / wb2, 1e-9);
+}

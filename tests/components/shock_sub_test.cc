@@ -1,0 +1,372 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "components/axial_rod.h"
+#include "components/bit_rock.h"
+#include "components/component.h"
+#include "components/hoisting_spring.h"
+#include "components/shock_sub.h"
+#include "graph/compiled_model.h"
+
+namespace drillbond {
+namespace {
+
+namespace dc = drillbond::components;
+constexpr double kPi = std::numbers::pi;
+
+[[maybe_unused]] inline LawPtr cst(double v) { return std::make_shared<ConstantLaw>(v); }
+[[maybe_unused]] inline LawPtr expr(const std::string& s) {
+  return std::make_shared<ExpressionLaw>(s, std::vector<std::string>{}, std::map<std::string, double>{});
+}
+
+// ---- test assembly helper (same in each axial component test) ----------------------------------
+// Builds components the way the XML loader does: create (validated), use_port for every connection,
+// pass initial displacements across connections, build, then one bond per connection.
+struct Assembly {
+  BondGraph g;
+  std::vector<std::pair<std::string, std::unique_ptr<dc::Component>>> comps;
+  struct Link { std::string from, to; };
+  std::vector<Link> links;
+
+  dc::Component& add(const std::string& type, const std::string& id, const std::map<std::string, double>& params) {
+    std::map<std::string, dc::RawParameter> raw;
+    for (const auto& [k, v] : params) raw[k] = dc::RawParameter{v, {}};
+    comps.emplace_back(id, dc::create_component(type, id, {}, raw, {}));
+    return *comps.back().second;
+  }
+  template <class T>
+  T& get(const std::string& id) {
+    for (auto& [i, c] : comps)
+      if (i == id) return dynamic_cast<T&>(*c);
+    throw std::runtime_error("no component " + id);
+  }
+  dc::Component* find(const std::string& id) {
+    for (auto& [i, c] : comps)
+      if (i == id) return c.get();
+    return nullptr;
+  }
+  // Test-made element (a mass, a source) on its own, or on a 1-junction `id` when `junction`.
+  void element(const std::string& id, ElementKind kind, LawPtr law, double x0 = 0.0) {
+    Element e;
+    e.id = id;
+    e.kind = kind;
+    e.law = std::move(law);
+    if (kind == ElementKind::C || kind == ElementKind::I) e.initial_state = {x0};
+    g.add_element(std::move(e));
+  }
+  // A point mass m [kg] on its own 1-junction `id` (element `id`.I).
+  void mass(const std::string& id, double m, double p0 = 0.0) {
+    element(id, ElementKind::One, nullptr);
+    element(id + ".I", ElementKind::I, std::make_shared<LinearLaw>(1.0 / m, true), p0);
+    g.add_bond(id, id + ".I");
+  }
+  void connect(const std::string& from, const std::string& to) { links.push_back({from, to}); }
+
+  std::unique_ptr<CompiledModel> compile(const std::vector<std::pair<std::string, std::string>>& probes = {},
+                                         bool audit = true) {
+    struct End { std::string element; dc::Component* comp = nullptr; std::string port; };
+    std::vector<std::pair<End, End>> ends;
+    auto resolve = [&](const std::string& name) {
+      End e;
+      const auto dot = name.find('.');
+      if (dot != std::string::npos)
+        if (auto* c = find(name.substr(0, dot))) {
+          e.comp = c;
+          e.port = name.substr(dot + 1);
+          e.element = c->use_port(e.port).element;
+          return e;
+        }
+      e.element = name;
+      return e;
+    };
+    for (const auto& l : links) ends.emplace_back(resolve(l.from), resolve(l.to));
+    for (auto& [a, b] : ends) {
+      if (a.comp && b.comp) {
+        if (auto u = a.comp->initial_displacement(a.port)) b.comp->set_peer_initial_displacement(b.port, *u);
+        if (auto u = b.comp->initial_displacement(b.port)) a.comp->set_peer_initial_displacement(a.port, *u);
+      }
+    }
+    for (auto& [id, c] : comps) c->build(g);
+    for (auto& [a, b] : ends) g.add_bond(a.element, b.element);
+    std::vector<ProbeSpec> specs;
+    for (const auto& [name, what] : probes) {
+      const auto dot = what.find('.');
+      ProbeSpec p;
+      p.name = name;
+      p.quantity = ProbeQuantity::Custom;
+      p.custom = find(what.substr(0, dot))->output(what.substr(dot + 1));
+      specs.push_back(std::move(p));
+    }
+    CompileOptions opt;
+    opt.energy_audit = audit;
+    return CompiledModel::compile(std::move(g), std::move(specs), opt);
+  }
+};
+
+// Fixed-step RK4 from x (in place) over [t0, t0 + steps*h], calling cb(t, x) after every step.
+template <class F>
+void rk4_run(OdeSystem& sys, std::vector<double>& x, double t0, double h, long steps, F&& cb) {
+  const std::size_t n = sys.state_size();
+  std::vector<double> k1(n), k2(n), k3(n), k4(n), tmp(n);
+  double t = t0;
+  for (long s = 0; s < steps; ++s) {
+    sys.derivatives(t, x.data(), k1.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k2.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k3.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
+    sys.derivatives(t + h, tmp.data(), k4.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    t = t0 + static_cast<double>(s + 1) * h;
+    cb(t, x);
+  }
+}
+
+[[maybe_unused]] std::vector<double> initial(const OdeSystem& sys) {
+  std::vector<double> x(sys.state_size());
+  sys.initial_state(x.data());
+  return x;
+}
+
+[[maybe_unused]] std::vector<double> outputs(CompiledModel& m, double t, const std::vector<double>& x) {
+  std::vector<double> y(m.probe_count());
+  m.sample_outputs(t, x.data(), y.data());
+  return y;
+}
+
+// Jacobian of the physical states (quadratures dropped), by the compiled model's superposition.
+[[maybe_unused]] Eigen::MatrixXd jacobian_of(CompiledModel& m) {
+  const std::size_t n = m.state_size(), np = m.physical_state_count();
+  std::vector<double> J(n * n), x(n, 0.0);
+  if (!m.analytic_jacobian(0.0, x.data(), J.data())) throw std::runtime_error("model is not linear");
+  Eigen::MatrixXd A(np, np);
+  for (std::size_t r = 0; r < np; ++r)
+    for (std::size_t c = 0; c < np; ++c) A(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = J[r * n + c];
+  return A;
+}
+
+// Undamped/damped natural frequencies [Hz] of the oscillatory eigenvalue pairs, ascending
+// (|Im lambda| / 2 pi of eigenvalues with Im > 0).
+// The matrix is balanced first (Osborne's diagonal similarity): stiffnesses ~1e10 N/m next to
+// inverse masses ~1e-3 1/kg make the unbalanced eigenproblem lose ~5 digits. Eigenvalues below
+// 1e-6 of the largest are the zero modes (rigid body, displacement sensor) and are dropped.
+[[maybe_unused]] std::vector<double> frequencies_hz(Eigen::MatrixXd A) {
+  const Eigen::Index n = A.rows();
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = A.col(i).norm() - std::fabs(A(i, i)), r = A.row(i).norm() - std::fabs(A(i, i));
+      if (c <= 0 || r <= 0) continue;
+      const double f = std::sqrt(r / c);
+      if (std::fabs(f - 1) < 1e-3) continue;
+      A.row(i) /= f;
+      A.col(i) *= f;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  std::vector<double> f;
+  double lmax = 0;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) lmax = std::max(lmax, std::abs(es.eigenvalues()[i]));
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const auto l = es.eigenvalues()[i];
+    if (l.imag() > 1e-6 * lmax) f.push_back(l.imag() / (2 * std::numbers::pi));
+  }
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+[[maybe_unused]] std::string error_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Base excitation: the top of the sub follows y(t) = Y sin(w t) (an Sf with velocity Y w cos(w t)),
+// a mass m hangs on the bottom. Steady state |X/Y| = |V_mass / V_base| =
+// sqrt[(1 + (2 zeta r)^2) / ((1 - r^2)^2 + (2 zeta r)^2)], r = w / w_n, w_n = sqrt(k/m),
+// zeta = c / (2 sqrt(k m)).  Time domain (RK4, h = T_min / 330), amplitude of the mass velocity
+// from the Fourier projection over the last 10 periods after 14 s (transient e^{-zeta w_n t} < e^-44).
+TEST(ShockSub, TransmissibilityMatchesClosedFormInTimeDomain) {
+  const double k = 1e6, m = 1e3, zeta = 0.1;
+  const double wn = std::sqrt(k / m), c = 2 * zeta * std::sqrt(k * m);
+  for (double r : {0.5, 1.0, std::sqrt(2.0), 3.0}) {
+    const double w = r * wn, Y = 1e-3;
+    Assembly a;
+    a.add("ShockSub", "ss", {{"stiffness", k}, {"damping", c}});
+    std::ostringstream v;
+    v.precision(17);
+    v << Y * w << "*cos(" << w << "*t)";
+    a.element("base", ElementKind::Sf, expr(v.str()));
+    a.mass("mass", m);
+    a.connect("base", "ss.top");
+    a.connect("ss.bottom", "mass");
+    auto model = a.compile();
+    const std::size_t ip = ModelLayout(*model).state_index("mass.I");
+    auto x = initial(*model);
+    const double T = 2 * kPi / w, t_settle = 14.0;
+    const double h = 2 * kPi / (3 * wn) / 330;
+    const long steps = static_cast<long>(std::ceil((t_settle + 10 * T) / h));
+    const double t_start = steps * h - 10 * T;
+    double re = 0, im = 0, prev_t = 0, prev_v = 0;
+    rk4_run(*model, x, 0.0, h, steps, [&](double t, const std::vector<double>& s) {
+      const double vm = s[ip] / m;
+      if (t > t_start) {  // trapezoid on the projection
+        const double dt = t - std::max(prev_t, t_start);
+        re += 0.5 * dt * (vm * std::cos(w * t) + prev_v * std::cos(w * prev_t));
+        im += 0.5 * dt * (vm * std::sin(w * t) + prev_v * std::sin(w * prev_t));
+      }
+      prev_t = t;
+      prev_v = vm;
+    });
+    const double amp = 2 * std::hypot(re, im) / (10 * T);
+    const double T_meas = amp / (Y * w);
+    const double T_exact = std::sqrt((1 + std::pow(2 * zeta * r, 2)) / (std::pow(1 - r * r, 2) + std::pow(2 * zeta * r, 2)));
+    std::printf("  r = %.4f  |T| measured %.6f  closed form %.6f\n", r, T_meas, T_exact);
+    EXPECT_NEAR(T_meas / T_exact, 1.0, 2e-4) << "r = " << r;
+  }
+}
+
+// Linear analysis of the same system with the top held (Sf = 0): one pair
+// lambda = -zeta w_n +- i w_n sqrt(1 - zeta^2).
+TEST(ShockSub, EigenvaluesOfSpringMassMatchNaturalFrequencyAndDamping) {
+  const double k = 4e6, m = 250, c = 2e3;
+  Assembly a;
+  a.add("ShockSub", "ss", {{"stiffness", k}, {"damping", c}});
+  a.element("fix", ElementKind::Sf, cst(0.0));
+  a.mass("mass", m);
+  a.connect("fix", "ss.top");
+  a.connect("mass", "ss.bottom");  // reversed direction on purpose: ports are 1-junctions
+  auto model = a.compile();
+  ASSERT_TRUE(model->is_linear());
+  Eigen::EigenSolver<Eigen::MatrixXd> es(jacobian_of(*model), false);
+  const double wn = std::sqrt(k / m), zeta = c / (2 * std::sqrt(k * m));
+  std::complex<double> l = es.eigenvalues()[0];
+  if (l.imag() < 0) l = std::conj(l);
+  EXPECT_NEAR(l.real(), -zeta * wn, 1e-9 * wn);
+  EXPECT_NEAR(l.imag(), wn * std::sqrt(1 - zeta * zeta), 1e-9 * wn);
+}
+
+// Static: a downward force F on a mass sitting on the top of the sub, the bottom unconnected
+// (held fixed). Equilibrium stroke = F/k > 0 (compression), force = F. Outputs checked on the
+// solved equilibrium and after RK4 settling.
+TEST(ShockSub, StaticCompressionUnderForceWithFixedBottom) {
+  const double k = 2e6, F = 5e4, m = 100, c = 2e4;
+  Assembly a;
+  a.add("ShockSub", "ss", {{"stiffness", k}, {"damping", c}});
+  a.mass("top_mass", m);
+  a.element("load", ElementKind::Se, cst(F));
+  a.g.add_bond("load", "top_mass");
+  a.connect("top_mass", "ss.top");
+  auto model = a.compile({{"stroke", "ss.stroke"}, {"force", "ss.force"}, {"spring", "ss.spring_force"}});
+  auto x = initial(*model);
+  rk4_run(*model, x, 0.0, 1e-4, 20000, [](double, const std::vector<double>&) {});  // 2 s, zeta w_n t = 200
+  const auto y = outputs(*model, 2.0, x);
+  EXPECT_NEAR(y[0], F / k, 1e-9);
+  EXPECT_NEAR(y[1], F, 1e-6);
+  EXPECT_NEAR(y[2], F, 1e-3);
+  const auto audit = model->energy_audit(2.0, x.data());
+  EXPECT_NEAR(audit.stored, 0.5 * F * F / k, 1e-6);
+  EXPECT_LT(std::fabs(audit.residual), 1e-6 * audit.supplied);
+}
+
+// The initial stroke parameter sets the spring state at t = 0.
+TEST(ShockSub, InitialStrokeAndDefaults) {
+  Assembly a;
+  auto& ss = dynamic_cast<dc::ShockSub&>(a.add("ShockSub", "ss", {{"stiffness", 1e6}, {"initial_stroke", 0.01}}));
+  EXPECT_EQ(ss.damping(), 0.0);
+  a.mass("m1", 10);
+  a.mass("m2", 10);
+  a.connect("m1", "ss.top");
+  a.connect("ss.bottom", "m2");
+  auto model = a.compile({{"stroke", "ss.stroke"}, {"force", "ss.force"}});
+  const auto y = outputs(*model, 0.0, initial(*model));
+  EXPECT_DOUBLE_EQ(y[0], 0.01);
+  EXPECT_DOUBLE_EQ(y[1], 1e4);
+  EXPECT_FALSE(model->graph().find("ss.damper").has_value());  // c = 0: no R
+  Assembly b;
+  b.add("ShockSub", "ss", {{"stiffness", 1e6}});
+  b.mass("m1", 10);
+  b.mass("m2", 10);
+  b.connect("m1", "ss.top");
+  b.connect("ss.bottom", "m2");
+  auto m0 = b.compile({{"stroke", "ss.stroke"}});
+  EXPECT_EQ(outputs(*m0, 0.0, initial(*m0))[0], 0.0);
+}
+
+TEST(ShockSub, ParameterAndPortValidation) {
+  auto make = [](std::map<std::string, double> p) {
+    return error_of([&] {
+      Assembly a;
+      a.add("ShockSub", "ss", p);
+    });
+  };
+  EXPECT_NE(make({}).find("missing required parameter 'stiffness'"), std::string::npos);
+  EXPECT_NE(make({{"stiffness", 0}}).find("'stiffness' = 0 must be > 0"), std::string::npos);
+  EXPECT_NE(make({{"stiffness", -5}}).find("must be > 0"), std::string::npos);
+  EXPECT_NE(make({{"stiffness", 1e6}, {"damping", -1}}).find("'damping' = -1 must be >= 0"), std::string::npos);
+  EXPECT_NE(make({{"stiffness", 1e6}, {"dampnig", 1}}).find("unknown parameter 'dampnig'"), std::string::npos);
+  Assembly a;
+  auto& ss = a.add("ShockSub", "ss", {{"stiffness", 1e6}});
+  EXPECT_NE(error_of([&] { ss.use_port("middle"); }).find("has no port 'middle' (ports: top, bottom)"), std::string::npos);
+  ss.use_port("bottom");
+  EXPECT_NE(error_of([&] { ss.use_port("bottom"); }).find("connected more than once"), std::string::npos);
+  EXPECT_NE(error_of([&] { ss.output("travel"); }).find("has no output 'travel'"), std::string::npos);
+  Assembly b;
+  b.add("ShockSub", "ss", {{"stiffness", 1e6}});
+  EXPECT_NE(error_of([&] { b.compile(); }).find("not connected at either port"), std::string::npos);
+}
+
+// Chain rod -> shock sub -> rod: compiles with integral causality everywhere and its lowest
+// free-free modes are those of two rods coupled by the spring (the first is the rigid-body
+// zero mode, dropped; mode 1 lies below the single rod's n c / 2L).
+TEST(ShockSub, ChainsBetweenRodsAndToHoist) {
+  const std::map<std::string, double> rod{{"length", 50.0},          {"youngs_modulus", 207e9}, {"density", 7850.0},
+                                          {"outer_diameter", 0.2032}, {"inner_diameter", 0.0714}, {"segments", 10}};
+  Assembly a;
+  a.add("HoistingSpring", "hoist", {{"stiffness", 1e8}, {"damping", 1e4}});
+  a.add("AxialRod", "pipe", rod);
+  a.add("ShockSub", "ss", {{"stiffness", 1e7}, {"damping", 1e4}});
+  a.add("AxialRod", "bha", rod);
+  a.connect("hoist.port", "pipe.top");
+  a.connect("pipe.bottom", "ss.top");
+  a.connect("ss.bottom", "bha.top");
+  auto model = a.compile();
+  const auto f = frequencies_hz(jacobian_of(*model));
+  ASSERT_FALSE(f.empty());
+  // Two 3000-kg rods on a 1e7 N/m sub hung from 1e8 N/m: the lowest mode is a soft bouncing mode
+  // far below the rods' own c/2L = 51 Hz.
+  EXPECT_LT(f[0], 51.0);
+  // Spring-type ShockSub port onto a spring-type rod end cannot be solved (two springs in series
+  // through a massless node): a causal error, not a silent wrong model.
+  Assembly b;
+  auto bad_rod = rod;
+  bad_rod["top_end"] = 1;
+  b.add("AxialRod", "pipe", rod);
+  b.add("ShockSub", "ss", {{"stiffness", 1e7}});
+  b.add("AxialRod", "bha", bad_rod);
+  b.connect("pipe.bottom", "ss.top");
+  b.connect("ss.bottom", "bha.top");
+  EXPECT_NE(error_of([&] { b.compile(); }).find("causal"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace drillbond

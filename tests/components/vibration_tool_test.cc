@@ -1,0 +1,210 @@
+// VibrationTool: F(t) = mean + F0 sin(2 pi f t + phase) driving a free mass (closed form
+// v(t) = mean t / M + F0/(M w) (cos(phase) - cos(w t + phase))), with either connection direction;
+// the tool's steady state on a span is in modal_beam_span_test.cc (HarmonicPointForce...).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "components/component.h"
+#include "components/vibration_tool.h"
+#include "graph/compiled_model.h"
+
+namespace drillbond {
+namespace {
+
+// ---- test assembly: what the XML layer does, in C++ (create, use_port, initial displacement,
+// build, connection bonds, custom probes, compile) --------------------------------------------
+namespace dc = drillbond::components;
+
+struct Assembly {
+  struct Conn {
+    std::string from, to;  // "comp.port", or a raw element id in `graph` (no '.' lookup then)
+  };
+  std::vector<std::pair<std::string, std::unique_ptr<dc::Component>>> parts;
+  std::vector<Conn> conns;
+  std::vector<ProbeSpec> probes;
+  BondGraph graph;  // tests may add plain elements here before compile()
+
+  dc::Component& add(const std::string& type, const std::string& id, const std::map<std::string, double>& params,
+                     std::vector<dc::PointSpec> points = {}) {
+    std::map<std::string, dc::RawParameter> raw;
+    for (const auto& [k, v] : params) raw[k] = dc::RawParameter{v, {}};
+    parts.emplace_back(id, dc::create_component(type, id, {}, raw, std::move(points)));
+    return *parts.back().second;
+  }
+  template <class T>
+  T& get(const std::string& id) {
+    for (auto& [name, c] : parts)
+      if (name == id) return dynamic_cast<T&>(*c);
+    throw std::runtime_error("no component " + id);
+  }
+  void connect(const std::string& from, const std::string& to) { conns.push_back({from, to}); }
+  void probe(const std::string& name, const std::string& comp, const std::string& out) {
+    for (auto& [id, c] : parts)
+      if (id == comp) {
+        ProbeSpec p;
+        p.name = name;
+        p.quantity = ProbeQuantity::Custom;
+        p.custom = c->output(out);
+        probes.push_back(p);
+        return;
+      }
+    throw std::runtime_error("no component " + comp);
+  }
+  dc::Component* find(const std::string& id) {
+    for (auto& [name, c] : parts)
+      if (name == id) return c.get();
+    return nullptr;
+  }
+  std::unique_ptr<CompiledModel> compile(bool audit = true) {
+    struct End {
+      dc::Component* comp = nullptr;
+      std::string port;
+      dc::PortRef ref;
+    };
+    const auto resolve = [&](const std::string& s) {
+      End e;
+      const auto dot = s.find('.');
+      if (dot != std::string::npos) e.comp = find(s.substr(0, dot));
+      if (e.comp) {
+        e.port = s.substr(dot + 1);
+        e.ref = e.comp->use_port(e.port);
+      } else {
+        e.ref.element = s;
+      }
+      return e;
+    };
+    std::vector<std::pair<End, End>> ends;
+    for (const auto& c : conns) ends.emplace_back(resolve(c.from), resolve(c.to));
+    for (auto& [a, b] : ends) {
+      if (a.comp && b.comp && a.ref.has_displacement)
+        if (auto d = a.comp->initial_displacement(a.port)) b.comp->set_peer_initial_displacement(b.port, *d);
+      if (a.comp && b.comp && b.ref.has_displacement)
+        if (auto d = b.comp->initial_displacement(b.port)) a.comp->set_peer_initial_displacement(a.port, *d);
+    }
+    for (auto& [id, c] : parts) c->build(graph);
+    for (auto& [a, b] : ends) graph.add_bond(a.ref.element, b.ref.element);
+    CompileOptions o;
+    o.energy_audit = audit;
+    return CompiledModel::compile(std::move(graph), probes, o);
+  }
+};
+
+// Classical RK4 with fixed step h; calls sample(t, x) at t = 0 and every `every` steps.
+template <class F>
+std::vector<double> run_rk4(OdeSystem& sys, double t_end, long steps, long every, F&& sample) {
+  const std::size_t n = sys.state_size();
+  std::vector<double> x(n), k1(n), k2(n), k3(n), k4(n), tmp(n);
+  sys.initial_state(x.data());
+  const double h = t_end / static_cast<double>(steps);
+  sample(0.0, x.data());
+  for (long s = 0; s < steps; ++s) {
+    const double t = static_cast<double>(s) * h;
+    sys.derivatives(t, x.data(), k1.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k2.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k3.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
+    sys.derivatives(t + h, tmp.data(), k4.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    if ((s + 1) % every == 0) sample(static_cast<double>(s + 1) * h, x.data());
+  }
+  return x;
+}
+
+[[maybe_unused]] std::vector<double> outputs_at(CompiledModel& m, double t, const double* x) {
+  std::vector<double> out(m.probe_count());
+  m.sample_outputs(t, x, out.data());
+  return out;
+}
+
+[[maybe_unused]] Element plain(const std::string& id, ElementKind kind, LawPtr law = nullptr, std::vector<double> x0 = {}) {
+  Element e;
+  e.id = id;
+  e.kind = kind;
+  e.law = std::move(law);
+  e.initial_state = std::move(x0);
+  return e;
+}
+
+[[maybe_unused]] bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+// -------------------------------------------------------------------------------------------------
+
+constexpr double pi = std::numbers::pi;
+
+// Tool on a free mass M; `reversed` writes the connection against the documented direction.
+void check_free_mass(bool reversed) {
+  const double F0 = 3e3, f = 12.0, phase = 0.7, mean = 500.0, M = 80.0, w = 2 * pi * f;
+  Assembly a;
+  a.add("VibrationTool", "vt", {{"amplitude", F0}, {"frequency", f}, {"phase", phase}, {"mean_force", mean}});
+  a.graph.add_element(plain("M", ElementKind::I, std::make_shared<LinearLaw>(1 / M, true), {0.0}));
+  a.graph.add_element(plain("v", ElementKind::One));
+  a.graph.add_bond("v", "M");
+  if (reversed) a.connect("v", "vt.port");
+  else a.connect("vt.port", "v");
+  a.probe("F", "vt", "force");
+  a.probe("P", "vt", "power");
+  auto m = a.compile();
+  // A bond read the wrong way flips the force the mass feels (a bond graph Se acts along its bond).
+  const double s = reversed ? -1.0 : 1.0;
+  double ferr = 0, verr = 0, perr = 0;
+  const auto x = run_rk4(*m, 0.5, 20000, 20, [&](double t, const double* xs) {
+    const auto o = outputs_at(*m, t, xs);
+    const double F = mean + F0 * std::sin(w * t + phase);
+    const double v = s * (mean * t / M + F0 / (M * w) * (std::cos(phase) - std::cos(w * t + phase)));
+    ferr = std::max(ferr, std::fabs(o[0] - F));
+    verr = std::max(verr, std::fabs(xs[0] / M - v));
+    perr = std::max(perr, std::fabs(o[1] - s * F * v));  // power delivered = force on the mass * v
+  });
+  EXPECT_LT(ferr, 1e-12 * F0);
+  EXPECT_LT(verr, 1e-11 * (F0 / (M * w) + mean * 0.5 / M));
+  EXPECT_LT(perr, 1e-10 * F0 * F0 / (M * w));
+  const auto audit = m->energy_audit(0.5, x.data());
+  EXPECT_NEAR(audit.supplied, 0.5 * x[0] * x[0] / M, 1e-9 * audit.supplied);  // all work became kinetic
+}
+
+TEST(VibrationTool, DrivesFreeMassAsClosedForm) { check_free_mass(false); }
+TEST(VibrationTool, PowerStaysDeliveredPowerWhenConnectedBackwards) { check_free_mass(true); }
+
+TEST(VibrationTool, LawTextAndErrors) {
+  dc::SineForceLaw law(3e3, 2 * pi * 12, 0.7, 500);
+  EXPECT_EQ(law.describe({}), "500 + 3000 * sin(75.3982 * t + 0.7)");
+  EXPECT_TRUE(law.depends_on_time());
+  double out;
+  law.evaluate(nullptr, &out, LawContext{0.01, nullptr});
+  EXPECT_NEAR(out, 500 + 3e3 * std::sin(2 * pi * 12 * 0.01 + 0.7), 1e-12);
+  const auto make = [](std::map<std::string, double> p) {
+    std::map<std::string, dc::RawParameter> raw;
+    for (const auto& [k, v] : p) raw[k] = dc::RawParameter{v, {}};
+    return dc::create_component("VibrationTool", "vt", {"m.xml", 4}, raw, {});
+  };
+  std::string e = error_of([&] { make({{"amplitude", 1.0}}); });
+  EXPECT_TRUE(contains(e, "missing required parameter 'frequency' [Hz]")) << e;
+  e = error_of([&] { make({{"amplitude", 1.0}, {"frequency", -2.0}}); });
+  EXPECT_TRUE(contains(e, "parameter 'frequency' = -2 must be >= 0 Hz")) << e;
+  e = error_of([&] { make({{"amplitude", 1.0}, {"frequency", 2.0}, {"rpm", 3.0}}); });
+  EXPECT_TRUE(contains(e, "unknown parameter 'rpm'")) << e;
+  auto c = make({{"amplitude", 1.0}, {"frequency", 2.0}});
+  BondGraph g;
+  e = error_of([&] { c->build(g); });
+  EXPECT_TRUE(contains(e, "m.xml:4: error: component 'vt': port 'port' is not connected")) << e;
+  EXPECT_EQ(c->use_port("port").element, "vt");
+  e = error_of([&] { c->use_port("port"); });
+  EXPECT_TRUE(contains(e, "connected more than once")) << e;
+}
+
+}  // namespace
+}  // namespace drillbond

@@ -1,0 +1,5 @@
+<model name="m">
+  <element id="V" type="Se" value="1"/>
+  <element id="L" type="I" inertance="1" mass="3"/>
+  <bond from="V" to="L"/>
+</model>

@@ -1,0 +1,4 @@
+<model name="m">
+  <component id="rod" type="AxialRod" length="10" outer_diameter="0.1"
+             inner_diameter="0.1"/>
+</model>

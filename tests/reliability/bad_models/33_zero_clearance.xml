@@ -1,0 +1,8 @@
+<model name="m">
+  <component id="span" type="ModalBeamSpan" length="10" youngs_modulus="2e11" density="7850"
+             outer_diameter="0.2">
+    <point name="mid" x="5"/>
+  </component>
+  <component id="wall" type="WellboreContact" clearance="0" stiffness="1e8"/>
+  <connect from="span.mid" to="wall.port"/>
+</model>

@@ -1,0 +1,3 @@
+<model name="m">
+  <component id="rod" type="AxialRod" length="10"/>
+</model>

@@ -1,0 +1,7 @@
+drillbond_test(sim_tests
+  SOURCES test_integrators.cc test_linear_analysis.cc
+  LIBS drillbond_sim)
+# Separate executable: replaces global operator new to count allocations.
+drillbond_test(sim_alloc_tests
+  SOURCES test_allocations.cc
+  LIBS drillbond_sim)
