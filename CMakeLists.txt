@@ -48,4 +48,8 @@ if(DRILLBOND_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+if(DRILLBOND_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 include(cmake/install.cmake)

@@ -91,7 +91,11 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
       for (int k : ks) std::cout << std::setw(16) << ("crit. rpm " + std::to_string(k) + "x");
       std::cout << "\n";
       int n = 0;
+      std::size_t neutral = 0;
       for (const auto& md : modes) {
+        // Neutral (zero-eigenvalue) states carry no vibration: a contact spring inside its
+        // clearance, a free rigid-body position. They are counted, not listed.
+        if (md.kind == ModeKind::Neutral) { ++neutral; continue; }
         ++n;
         table << n << "," << format_double(md.frequency_hz) << "," << format_double(md.damping_ratio) << "," << to_string(md.kind);
         std::cout << std::setw(5) << n << std::setw(16) << std::setprecision(6) << md.frequency_hz << std::setw(14)
@@ -104,6 +108,7 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
         table << "\n";
         std::cout << "\n";
       }
+      if (neutral) std::cout << neutral << " neutral state(s) with zero eigenvalue not listed (e.g. a contact inside its clearance)\n";
       for (const auto& note : b.notes) std::cout << "note: " << note << "\n";
       if (!csv->empty()) write_file_atomic(*csv, table.str());
       exit_code = kOk;

@@ -63,7 +63,10 @@ void StreamingCsv::commit() {
 
 void StreamingCsv::abandon(const std::string& reason) {
   if (!open_) return;
-  out_ << "# PARTIAL: " << reason << "\n";
+  std::string one_line = reason;  // integrator messages span lines; the marker must stay one comment line
+  for (char& c : one_line)
+    if (c == '\n' || c == '\r') c = ' ';
+  out_ << "# PARTIAL: " << one_line << "\n";
   out_.flush();
   out_.close();
   open_ = false;

@@ -94,7 +94,11 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   try {
     out = integrate(model, is, observer, opt.interrupt);
   } catch (const std::invalid_argument& e) {
-    throw ModelError({spec.file, 0}, e.what());
+    // Bad settings come from <simulation> (or the command line): point at the element when known.
+    SourceLocation where{spec.file, 0};
+    for (const auto& c : spec.root.children)
+      if (c.tag == "simulation") where = c.where;
+    throw ModelError(where, e.what());
   }
   progress.finish();
   rep.stats = out.stats;

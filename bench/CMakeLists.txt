@@ -13,6 +13,7 @@ target_link_libraries(drillbond_bench_simbody PRIVATE SimTKcommon SimTKmath)
 set_source_files_properties(simbody_hand.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
 
 add_executable(drillbond_bench bench_main.cc alloc_counter.cc)
+set_target_properties(drillbond_bench PROPERTIES ENABLE_EXPORTS ON)  # symbol names in DRILLBOND_ALLOC_TRACE stacks
 target_link_libraries(drillbond_bench PRIVATE drillbond_xml drillbond_sim drillbond_bench_simbody SimTKcommon SimTKmath
                       Boost::headers benchmark::benchmark Threads::Threads)
 

@@ -4,13 +4,39 @@
 #include <cstdlib>
 #include <new>
 
+#include <execinfo.h>
+#include <unistd.h>
+
 #include "bench/alloc_counter.h"
 
 namespace {
 std::atomic<long> g_allocs{0};
 
+// DRILLBOND_ALLOC_TRACE=N: print the call stack of every N-th allocation to stderr (find who allocates;
+// resolve with addr2line or `c++filt`). Off by default.
+long trace_every() {
+  static const long every = [] {
+    const char* s = std::getenv("DRILLBOND_ALLOC_TRACE");
+    return s ? std::atol(s) : 0L;
+  }();
+  return every;
+}
+thread_local bool t_in_trace = false;
+
+void maybe_trace(long count) {
+  const long every = trace_every();
+  if (every <= 0 || t_in_trace || count % every != 0) return;
+  t_in_trace = true;
+  void* frames[24];
+  const int n = backtrace(frames, 24);
+  const char sep[] = "---- allocation\n";
+  (void)!write(2, sep, sizeof sep - 1);
+  backtrace_symbols_fd(frames, n, 2);
+  t_in_trace = false;
+}
+
 void* counted(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  maybe_trace(g_allocs.fetch_add(1, std::memory_order_relaxed));
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }

@@ -26,6 +26,12 @@ namespace bn = drillbond::bench;
 namespace {
 
 bool g_smoke = false;
+bool g_failed = false;  // a model mismatch or failed run: main returns 1 (for CI)
+
+void fail(benchmark::State& state, const std::string& why) {
+  g_failed = true;
+  state.SkipWithError(why.c_str());
+}
 double run_t_end() { return g_smoke ? 1.0 : 100.0; }
 double catalog_t_end() { return g_smoke ? 0.2 : 1.0; }
 constexpr double kDtOut = 1e-3, kAccuracy = 1e-6;
@@ -51,7 +57,7 @@ void rhs_framework(benchmark::State& state, bn::SpanModel& sm) {
   for (std::size_t i = 0; i < xh.size(); ++i) x[sm.perm[i]] = xh[i];
   bn::ModalContactRhs hand(sm.params);
   const double diff = bn::compare_rhs(*sm.model, hand, sm.perm, xh);
-  if (diff > 1e-12) state.SkipWithError(("framework and hand-written f differ: rel " + std::to_string(diff)).c_str());
+  if (diff > 1e-12) fail(state, "framework and hand-written f differ: rel " + std::to_string(diff));
   const long a0 = bn::allocation_count();
   for (auto _ : state) {
     benchmark::DoNotOptimize(x.data());
@@ -105,7 +111,7 @@ void BM_Rhs_Chain_Framework(benchmark::State& state) {
   bn::ChainRhs hand{n, 1.0, 1e4};
   const auto xh = chain_state(n);
   const double diff = bn::compare_rhs(*m, hand, perm, xh);
-  if (diff > 1e-12) state.SkipWithError(("framework and hand-written chain differ: rel " + std::to_string(diff)).c_str());
+  if (diff > 1e-12) fail(state, "framework and hand-written chain differ: rel " + std::to_string(diff));
   std::vector<double> x(m->state_size()), dx(m->state_size());
   for (std::size_t i = 0; i < xh.size(); ++i) x[perm[i]] = xh[i];
   const long a0 = bn::allocation_count();
@@ -201,7 +207,7 @@ void BM_Run_Framework(benchmark::State& state, const std::string& method, bool e
   std::vector<double> buf;
   RunStats r;
   for (auto _ : state) r = run_framework(*sm.model, method, run_t_end(), events, buf, iw);
-  if (r.out.reason != db::StopReason::Completed) state.SkipWithError(r.out.message.c_str());
+  if (r.out.reason != db::StopReason::Completed) fail(state, r.out.message);
   run_counters(state, r.out.stats.steps, r.out.stats.rhs_evaluations, r.out.stats.events, buf.back());
 }
 BENCHMARK_CAPTURE(BM_Run_Framework, rkm, std::string("rk-merson"), true, false)->Name("Run/rk-merson/framework/events")->Iterations(1)->Unit(benchmark::kMillisecond);
@@ -325,8 +331,8 @@ void BM_Build(benchmark::State& state) {
   state.counters["compile_us_per_element"] = 1e6 * t_compile / it / static_cast<double>(elements);
 }
 BENCHMARK(BM_Build)->Name("Build/chain")->RangeMultiplier(10)->Range(10, 100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Rhs_Chain_Framework)->Name("ChainRhs/framework")->RangeMultiplier(10)->Range(10, 100000);
-BENCHMARK(BM_Rhs_Chain_Hand)->Name("ChainRhs/hand")->RangeMultiplier(10)->Range(10, 100000);
+BENCHMARK(BM_Rhs_Chain_Framework)->Name("ChainRhs/framework")->RangeMultiplier(10)->Range(10, 10000);  // N masses = 4N elements
+BENCHMARK(BM_Rhs_Chain_Hand)->Name("ChainRhs/hand")->RangeMultiplier(10)->Range(10, 10000);
 
 }  // namespace
 
@@ -349,5 +355,5 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  return 0;
+  return g_failed ? 1 : 0;
 }

@@ -190,10 +190,13 @@ inline BondGraph chain_graph(std::size_t n, double mass = 1.0, double k = 1e4) {
 }
 
 inline std::vector<std::size_t> chain_perm(const CompiledModel& m, std::size_t n) {
-  ModelLayout lay(m);
-  std::vector<std::size_t> perm;
-  for (std::size_t i = 0; i < n; ++i) perm.push_back(lay.state_index("C" + std::to_string(i)));
-  for (std::size_t i = 0; i < n; ++i) perm.push_back(lay.state_index("I" + std::to_string(i)));
+  // From states() directly: ModelLayout::state_index is a linear search (O(n^2) over all states).
+  std::vector<std::size_t> perm(2 * n);
+  for (std::size_t i = 0; i < m.states().size(); ++i) {
+    const std::string& id = m.graph().element(m.states()[i].element).id;
+    const std::size_t cell = std::stoul(id.substr(1));
+    perm[(id[0] == 'C' ? 0 : n) + cell] = i;
+  }
   return perm;
 }
 

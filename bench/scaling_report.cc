@@ -1,6 +1,6 @@
 // drillbond_bench_scaling: build time (graph construction + CompiledModel::compile) and RHS time of
 // chains of masses and springs for 10 .. 100000 elements. Writes a CSV and, with the plot library,
-// time per element vs size (log10 of the size on the x axis: the plot library has no log axes).
+// time per element vs size (thread CPU time) (log10 of the size on the x axis: the plot library has no log axes).
 //   drillbond_bench_scaling [csv_path] [figure_path_without_extension] [max_elements]
 #include <algorithm>
 #include <chrono>
@@ -15,7 +15,18 @@
 
 namespace db = drillbond;
 namespace bn = drillbond::bench;
-using Clock = std::chrono::steady_clock;
+#include <ctime>
+
+// Thread CPU time: the 2-core benchmark machine is shared, wall time is inflated by other load.
+struct Clock {
+  using duration = std::chrono::nanoseconds;
+  using time_point = std::chrono::time_point<Clock, duration>;
+  static time_point now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return time_point(duration(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec));
+  }
+};
 
 int main(int argc, char** argv) {
   const std::string csv = argc > 1 ? argv[1] : "scaling.csv";
@@ -77,7 +88,7 @@ int main(int argc, char** argv) {
     s_hand.x.push_back(lx); s_hand.y.push_back(hand_ns / E);
   }
   db::plot::Figure f;
-  f.title = "Chain of masses and springs: cost per element vs model size (flat = linear)";
+  f.title = "Mass-spring chain: cost per element (flat = linear)";
   f.x_label = "log10(number of bond-graph elements)";
   f.y_label = "time per element [µs build, ns RHS]";
   f.series = {s_build, s_graph, s_rhs, s_hand};

@@ -20,10 +20,10 @@ struct Shared {
   bool events = true;
 };
 
-class Guts : public SimTK::Subsystem::Guts {
+class HandGuts : public SimTK::Subsystem::Guts {
  public:
-  explicit Guts(Shared* s, std::vector<double> x0) : SimTK::Subsystem::Guts("hand", "1"), s_(s), x0_(std::move(x0)) {}
-  SimTK::Subsystem::Guts* cloneImpl() const override { return new Guts(*this); }
+  explicit HandGuts(Shared* s, std::vector<double> x0) : SimTK::Subsystem::Guts("hand", "1"), s_(s), x0_(std::move(x0)) {}
+  SimTK::Subsystem::Guts* cloneImpl() const override { return new HandGuts(*this); }
   int realizeSubsystemTopologyImpl(SimTK::State& st) const override {
     SimTK::Vector z0(static_cast<int>(x0_.size()));
     for (std::size_t i = 0; i < x0_.size(); ++i) z0[static_cast<int>(i)] = x0_[i];
@@ -65,7 +65,7 @@ class Guts : public SimTK::Subsystem::Guts {
 class Sub : public SimTK::Subsystem {
  public:
   Sub(SimTK::System& sys, Shared* s, std::vector<double> x0) {
-    adoptSubsystemGuts(new Guts(s, std::move(x0)));
+    adoptSubsystemGuts(new HandGuts(s, std::move(x0)));
     sys.adoptSubsystem(*this);
   }
 };

@@ -83,7 +83,9 @@ std::unique_ptr<Component> create_component(const std::string& type, const std::
   ComponentArgs args;
   args.id = id;
   args.where = where;
-  for (const auto& [name, value] : raw) {
+  for (const auto& entry_kv : raw) {
+    const std::string& name = entry_kv.first;
+    const auto& value = entry_kv.second;
     const auto it = std::find_if(info.parameters.begin(), info.parameters.end(), [&](const auto& p) { return p.name == name; });
     if (it == info.parameters.end()) {
       std::vector<std::string> names;
@@ -104,8 +106,9 @@ std::unique_ptr<Component> create_component(const std::string& type, const std::
     };
     if (!std::isfinite(v)) bad("is not finite");
     if (p.integer && v != std::floor(v)) bad("must be a whole number");
-    if (v < p.min || (p.min_exclusive && v == p.min)) bad(std::string("must be ") + (p.min_exclusive ? "> " : ">= ") + num(p.min) + " " + p.unit);
-    if (v > p.max) bad("must be <= " + num(p.max) + " " + p.unit);
+    const std::string unit = p.unit == "1" ? std::string() : " " + p.unit;
+    if (v < p.min || (p.min_exclusive && v == p.min)) bad(std::string("must be ") + (p.min_exclusive ? "> " : ">= ") + num(p.min) + unit);
+    if (v > p.max) bad("must be <= " + num(p.max) + unit);
     args.values[p.name] = v;
   }
   if (!info.accepts_points && !points.empty())

@@ -12,6 +12,9 @@ void register_shock_sub();
 void register_bit_rock();
 void register_hoisting_spring();
 void register_axial_rod();
+void register_multi_span_bha();
+void register_radial_contact();
+void register_rotating_unbalance();
 
 void register_builtin_components() {
   register_modal_beam_span();
@@ -22,6 +25,9 @@ void register_builtin_components() {
   register_bit_rock();
   register_hoisting_spring();
   register_axial_rod();
+  register_multi_span_bha();
+  register_radial_contact();
+  register_rotating_unbalance();
 }
 
 }  // namespace drillbond::components

@@ -201,8 +201,10 @@ const BondGraph& ModelLayout::graph() const { return m_.graph_; }
 std::size_t ModelLayout::state_index(const std::string& id, std::size_t port) const {
   const auto e = element(id);
   if (!e) throw std::invalid_argument("unknown element '" + id + "'");
-  for (std::size_t i = 0; i < m_.states_.size(); ++i)
-    if (m_.states_[i].element == *e && m_.states_[i].port == port) return i;
+  if (m_.first_state_[*e] >= 0) {
+    const auto i = static_cast<std::size_t>(m_.first_state_[*e]) + port;
+    if (i < m_.states_.size() && m_.states_[i].element == *e) return i;
+  }
   throw std::invalid_argument(std::string(kind_name(m_.graph_.element(*e).kind)) + " '" + id +
                               "' has no state (only C and I elements and their fields have states)");
 }
@@ -287,7 +289,14 @@ std::string CompiledModel::equations_text() const {
         os << tag << "\n";
         break;
       }
-      case OpKind::Scale: os << "  " << S[op.out] << " = " << signed_term(op.coef, S[op.in], true) << tag << "\n"; break;
+      case OpKind::Scale:
+        if (op.law) {  // a linear constitutive law, printed as the user wrote it
+          const std::string in = (op.in_sign < 0 ? "(-" + S[op.in] + ")" : S[op.in]);
+          os << "  " << S[op.out] << " = " << (op.arg_count2 ? "-(" : "") << op.law->describe({in}) << (op.arg_count2 ? ")" : "") << tag << "\n";
+        } else {
+          os << "  " << S[op.out] << " = " << signed_term(op.coef, S[op.in], true) << tag << "\n";
+        }
+        break;
       case OpKind::ModScale: os << "  " << S[op.out] << " = (" << op.law->describe({}) << ") * " << S[op.in] << tag << "\n"; break;
       case OpKind::ModDivide: os << "  " << S[op.out] << " = " << S[op.in] << " / (" << op.law->describe({}) << ")" << tag << "\n"; break;
       case OpKind::LinearBlock: {

@@ -147,6 +147,7 @@ class CompiledModel final : public OdeSystem {
   BondGraph graph_;
   CausalAssignment causality_;
   std::vector<StateInfo> states_;
+  std::vector<std::int64_t> first_state_;  // per element: index of its first state, -1 if none
   std::vector<std::vector<std::size_t>> bonds_of_;
   std::size_t n_states_ = 0;
   bool audit_ = true;

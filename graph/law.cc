@@ -2,6 +2,7 @@
 
 #include <muParser.h>
 
+#include <cctype>
 #include <cmath>
 #include <deque>
 #include <sstream>
@@ -185,6 +186,9 @@ double evaluate_constant_expression(const std::string& expression, const std::ma
   ExpressionLaw law(expression, {}, parameters);
   if (!law.free_names().empty() || law.depends_on_time()) {
     const std::string name = law.free_names().empty() ? std::string("t") : law.free_names().front();
+    // muParser reads a number it cannot represent (1e999) as a name: say what it really is.
+    if (!name.empty() && (std::isdigit(static_cast<unsigned char>(name[0])) || name[0] == '.'))
+      throw std::invalid_argument("number '" + name + "' in \"" + expression + "\" is out of range (not finite)");
     throw std::invalid_argument("unknown name '" + name + "' in \"" + expression +
                                 "\" (a number here may use parameters only)");
   }

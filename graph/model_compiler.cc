@@ -69,9 +69,11 @@ class ModelCompiler {
   std::uint32_t F(std::size_t b) const { return m_.flow_slot_[b]; }
 
   void make_states() {
+    m_.first_state_.assign(g_.element_count(), -1);
     for (std::size_t e = 0; e < g_.element_count(); ++e) {
       const auto& el = g_.element(e);
       if (!is_storage(el.kind)) continue;
+      m_.first_state_[e] = static_cast<std::int64_t>(m_.states_.size());
       const bool momentum = el.kind == ElementKind::I || el.kind == ElementKind::IField;
       const bool field = el.kind == ElementKind::CField || el.kind == ElementKind::IField;
       const std::size_t n = field ? m_.bonds_of_[e].size() : 1;
@@ -133,9 +135,7 @@ class ModelCompiler {
   }
 
   std::uint32_t state_slot(std::size_t e, std::size_t port) const {
-    for (std::size_t i = 0; i < m_.states_.size(); ++i)
-      if (m_.states_[i].element == e && m_.states_[i].port == port) return static_cast<std::uint32_t>(i);
-    return 0;
+    return static_cast<std::uint32_t>(m_.first_state_[e] + static_cast<std::int64_t>(port));
   }
 
   void push(Op op, std::vector<std::uint32_t> reads, std::vector<std::uint32_t> writes) {
@@ -146,6 +146,15 @@ class ModelCompiler {
 
   void law1(std::size_t e, std::uint32_t out, double out_sign, const Law* law, std::uint32_t in, double in_sign) {
     Op op;
+    if (law->linear_gain() && law->event_count() == 0 && !law->depends_on_state() && !law->depends_on_time()) {
+      // A constant-gain law is one multiply: emit it as a Scale and keep the law for printouts.
+      op.kind = OpKind::Scale;
+      op.out = out; op.in = in; op.coef = out_sign * in_sign * *law->linear_gain(); op.law = law;
+      op.in_sign = in_sign; op.arg_count2 = out_sign < 0 ? 1u : 0u;
+      op.element = static_cast<std::uint32_t>(e);
+      push(op, {in}, {out});
+      return;
+    }
     op.kind = OpKind::Law1;
     op.out = out; op.coef = out_sign; op.law = law; op.in = in; op.in_sign = in_sign;
     op.element = static_cast<std::uint32_t>(e);
@@ -335,7 +344,7 @@ class ModelCompiler {
         for (std::uint32_t k = 0; k < op.arg_count; ++k)
           terms.emplace_back(m_.arg_slots_[op.arg_begin + k], m_.arg_coefs_[op.arg_begin + k]);
         return true;
-      case OpKind::Scale: terms.emplace_back(op.in, op.coef); return true;
+      case OpKind::Scale: terms.emplace_back(op.in, op.coef); return true;  // incl. linear laws
       case OpKind::Law1:
         if (!op.law->linear_gain() || op.law->depends_on_state() || op.law->depends_on_time()) return false;
         terms.emplace_back(op.in, op.coef * op.in_sign * *op.law->linear_gain());
@@ -487,17 +496,15 @@ class ModelCompiler {
   void bind() {
     struct Resolver final : StateResolver {
       const CompiledModel& m;
-      explicit Resolver(const CompiledModel& model) : m(model) {}
+      std::unordered_map<std::string, std::size_t> index;
+      explicit Resolver(const CompiledModel& model) : m(model) {
+        const auto names = state_names();
+        for (std::size_t i = 0; i < names.size(); ++i) index.emplace(names[i], i);
+      }
       std::optional<std::size_t> find_state(const std::string& name) const override {
-        for (std::size_t i = 0; i < m.states_.size(); ++i) {
-          const auto& st = m.states_[i];
-          const auto& id = m.graph_.element(st.element).id;
-          const bool field = m.graph_.element(st.element).kind == ElementKind::CField ||
-                             m.graph_.element(st.element).kind == ElementKind::IField;
-          const std::string want = id + (field ? ".state" + std::to_string(st.port + 1) : ".state");
-          if (name == want) return i;
-        }
-        return std::nullopt;
+        auto it = index.find(name);
+        if (it == index.end()) return std::nullopt;
+        return it->second;
       }
       std::vector<std::string> state_names() const override {
         std::vector<std::string> out;

@@ -1,7 +1,8 @@
 // Simbody (SimTKmath) backend: the OdeSystem becomes a SimTK::System with one Subsystem whose
 // continuous states are all z variables. zdot and the event witnesses are computed when the state is
 // realized to Stage::Acceleration. Events are Simbody event triggers (both sign directions), which
-// the integrator localises; we then restart the integrator at the post-event state.
+// the integrator localises; we then restart the integrator at the post-event state. Outputs are cubic
+// Hermite interpolants between step ends computed here (see run_simbody), not Simbody reports.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "SimTKcommon.h"
 #include "simmath/CPodesIntegrator.h"
@@ -133,8 +136,71 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, cons
 
 const double* zdata(const SimTK::State& s) { return s.getNZ() ? &s.getZ()[0] : nullptr; }
 
+// One accepted step [t0, t1] with z and zdot at both ends, for cubic Hermite output. All buffers are
+// allocated once; advancing to the next step swaps them. Never spans an event: a step that Simbody
+// ends at a localised trigger is the last one of its continuous interval, and the next one starts
+// there.
+class HermiteStep {
+ public:
+  explicit HermiteStep(std::size_t n) : n_(n), z0_(n), zd0_(n), z1_(n), zd1_(n), zi_(n) {}
+
+  // Records the state at the end of the step (the start if this is the first call). s must be
+  // realized through Stage::Acceleration.
+  // Without zdot (with_zdot false) the step is interpolated by the quadratic through z0, zdot0, z1.
+  void set_end(const SimTK::State& s, bool with_zdot = true) {
+    t1_ = s.getTime();
+    copy(s.getZ(), z1_.data());
+    has_zd1_ = with_zdot;
+    if (with_zdot) copy(s.getZDot(), zd1_.data());
+  }
+  // The end becomes the start of the next step.
+  void advance() {
+    std::swap(z0_, z1_);
+    std::swap(zd0_, zd1_);
+    t0_ = t1_;
+  }
+  double t0() const { return t0_; }
+  double t1() const { return t1_; }
+  const double* z1() const { return z1_.data(); }
+
+  // Cubic Hermite interpolant at t in [t0, t1] (same formula as Simbody's interpolateOrder3).
+  const double* at(double t) {
+    if (t == t1_) return z1_.data();
+    const double h = t1_ - t0_, d = (t - t0_) / h;
+    if (!has_zd1_) {
+      for (std::size_t i = 0; i < n_; ++i) zi_[i] = z0_[i] + d * (h * zd0_[i] + d * (z1_[i] - z0_[i] - h * zd0_[i]));
+      return zi_.data();
+    }
+    const double cy1 = d * d * (3 - 2 * d), cy0 = 1 - cy1;
+    const double hdd1 = h * d * (d - 1), cf1 = hdd1 * d, cf0 = cf1 - hdd1;
+    for (std::size_t i = 0; i < n_; ++i) zi_[i] = cy0 * z0_[i] + cy1 * z1_[i] + cf0 * zd0_[i] + cf1 * zd1_[i];
+    return zi_.data();
+  }
+
+ private:
+  void copy(const SimTK::Vector& v, double* out) const {
+    if (n_ == 0) return;
+    if (v.hasContiguousData()) {  // always, for z and zdot; avoids the per-element helper calls
+      std::copy(&v[0], &v[0] + n_, out);
+      return;
+    }
+    for (std::size_t i = 0; i < n_; ++i) out[i] = v[static_cast<int>(i)];
+  }
+  std::size_t n_;
+  std::vector<double> z0_, zd0_, z1_, zd1_, zi_;
+  double t0_ = 0, t1_ = 0;
+  bool has_zd1_ = true;
+};
+
 }  // namespace
 
+// Simbody steps freely: stepTo(t_end) with setReturnEveryInternalStep(true) returns after every
+// accepted step and no output time ever shortens a step or makes Simbody build an interpolated State
+// (a full State copy, ~600 heap allocations, per output). We produce the outputs ourselves by cubic
+// Hermite interpolation between consecutive step ends -- the same interpolant Simbody uses for its
+// own reports -- into preallocated buffers. zdot at a step end is the derivative Simbody needs at the
+// start of the next step anyway, so realizing it here costs no extra RHS evaluation (one at the very
+// end of the run).
 void run_simbody(RunContext& ctx) {
   SimbodyOdeSystem sys(&ctx);
   SimTK::State state = sys.realizeTopology();
@@ -152,40 +218,72 @@ void run_simbody(RunContext& ctx) {
   const double t_scale = std::max({1.0, std::fabs(ctx.set.t_start), std::fabs(ctx.set.t_end)});
   integ->setMinimumStepSize(std::min(64 * std::numeric_limits<double>::epsilon() * t_scale,
                                      ctx.set.initial_step > 0 ? ctx.set.initial_step : 1.0));
+  // No final time: the last step may end beyond t_end (as with interpolated reports before), and the
+  // output at t_end is interpolated inside it.
   integ->setAllowInterpolation(true);
-  integ->setReturnEveryInternalStep(true);  // lets us check the state and the interrupt flag every step
+  integ->setReturnEveryInternalStep(true);
 
-  double t_checked = ctx.set.t_start;
+  HermiteStep seg(ctx.n);
   try {
     integ->initialize(state);
-    if (!ctx.after_step(ctx.set.t_start, zdata(integ->getState()))) return;
-    if (!ctx.emit(zdata(integ->getState()))) return;
-    while (!ctx.outputs_done()) {
-      const SimTK::Integrator::SuccessfulStepStatus status = integ->stepTo(ctx.next_output_time());
+    {
+      const SimTK::State& s0 = integ->getState();  // realized through Acceleration by initialize()
+      sys.realize(s0, SimTK::Stage::Acceleration);
+      seg.set_end(s0);
+      seg.advance();
+      if (ctx.after_step(s0.getTime(), zdata(s0))) ctx.emit(zdata(s0));
+    }
+    while (!ctx.stopped() && !ctx.outputs_done()) {
+      // Report time t_end: Simbody only interpolates (once) if the last step passes t_end.
+      const SimTK::Integrator::SuccessfulStepStatus status = integ->stepTo(ctx.set.t_end);
+      if (status == SimTK::Integrator::StartOfContinuousInterval) continue;  // nothing advanced
       const SimTK::State& adv = integ->getAdvancedState();
-      if (adv.getTime() != t_checked) {
-        t_checked = adv.getTime();
-        if (!ctx.after_step(t_checked, zdata(adv))) break;
+      // After an event Simbody returns the step at the trigger twice (ReachedEventTrigger, then
+      // TimeHasAdvanced once the interval restarted); only a later time is a new step.
+      if (adv.getTime() > seg.t0()) {
+        if (!ctx.after_step(adv.getTime(), zdata(adv))) break;
+        // zdot at the step end; no-op if Simbody already realized it (events, CPodes). Otherwise
+        // Simbody would evaluate it at the start of the next step, so this is no extra evaluation.
+        std::string end_failure;
+        try {
+          sys.realize(adv, SimTK::Stage::Acceleration);
+        } catch (const std::exception& e) {
+          // A method that does not evaluate f at the step end (semi-explicit Euler) can accept a step
+          // into a point where f is non-finite. Its outputs come from the quadratic through z0, zdot0
+          // and z1; the run stops at the step end.
+          end_failure = e.what();
+        }
+        seg.set_end(adv, end_failure.empty());
+        bool go = true;
+        while (go && !ctx.outputs_done() && ctx.next_output_time() <= seg.t1()) go = ctx.emit(seg.at(ctx.next_output_time()));
+        if (!go) break;
+        if (!end_failure.empty()) {
+          ctx.fail(seg.t1(), end_failure);
+          break;
+        }
+        seg.advance();
       }
-      switch (status) {
-        case SimTK::Integrator::ReachedReportTime:
-          if (!ctx.emit(zdata(integ->getState()))) return;
-          break;
-        case SimTK::Integrator::ReachedEventTrigger:
-          ctx.stats.events += static_cast<long>(integ->getTriggeredEvents().size());
-          // Nothing in the state changes, but the derivative has a kink: restart the method there.
-          integ->reinitialize(SimTK::Stage::Dynamics, false);
-          break;
-        case SimTK::Integrator::EndOfSimulation:
-          ctx.fail(adv.getTime(), "integrator ended the simulation early");
-          break;
-        default:
-          break;
+      if (status == SimTK::Integrator::ReachedEventTrigger) {
+        ctx.stats.events += static_cast<long>(integ->getTriggeredEvents().size());
+        // Nothing in the state changes, but the derivative has a kink: restart the method at the
+        // trigger time (the end of the step just recorded, which starts the next interpolation step).
+        integ->reinitialize(SimTK::Stage::Dynamics, false);
+      } else if (status == SimTK::Integrator::EndOfSimulation) {
+        ctx.fail(adv.getTime(), "integrator ended the simulation early");
       }
       if (ctx.stopped()) break;
     }
   } catch (const std::exception& e) {
-    ctx.fail(integ->getAdvancedState().getTime(), e.what());
+    // SimTK exceptions read "SimTK Exception thrown at FILE:LINE:\n  <message>": keep the message.
+    std::string what = e.what();
+    if (what.rfind("SimTK Exception", 0) == 0) {
+      const auto nl = what.find('\n');
+      if (nl != std::string::npos) what = what.substr(nl + 1);
+    }
+    for (char& c : what)
+      if (c == '\n') c = ' ';
+    const auto first = what.find_first_not_of(' ');
+    ctx.fail(integ->getAdvancedState().getTime(), first == std::string::npos ? what : what.substr(first));
   }
   ctx.stats.steps = integ->getNumStepsTaken();
   ctx.stats.failed_steps = integ->getNumErrorTestFailures() + integ->getNumConvergenceTestFailures() +

@@ -130,7 +130,13 @@ class Builder {
     };
     std::set<std::string> allowed{"id", "type", "description"};
     auto positive = [&](const char* what, double v, const Attribute& a) {
-      if (!(v > 0)) throw ModelError(a.where, "element '" + id + "': " + what + " must be > 0 (got " + a.value + ")");
+      if (!(v > 0)) {
+        std::ostringstream os;
+        os << "element '" << id << "': " << what << " must be > 0 (got " << a.value;
+        if (a.value != std::to_string(v)) os << " = " << v;
+        os << ")";
+        throw ModelError(a.where, os.str());
+      }
     };
     switch (*kind) {
       case ElementKind::Se: case ElementKind::Sf:
@@ -278,7 +284,12 @@ class Builder {
     if (dot != std::string::npos) {
       const std::string cid = ref.substr(0, dot), port = ref.substr(dot + 1);
       if (auto it = s.components.find(cid); it != s.components.end()) {
-        const auto pr = it->second->use_port(port);
+        components::PortRef pr;
+        try {
+          pr = it->second->use_port(port);
+        } catch (const ModelError& e) {
+          throw ModelError(a.where, std::string("connect ") + role + ": " + e.detail());
+        }
         return {pr.element, it->second, port};
       }
       if (auto it = s.subports.find(ref); it != s.subports.end()) return {it->second, nullptr, ""};
@@ -353,7 +364,11 @@ class Builder {
         auto it = s.components.find(comp->value);
         if (it == s.components.end()) throw ModelError(comp->where, "probe '" + p.name + "': unknown component '" + comp->value + "'");
         p.quantity = ProbeQuantity::Custom;
-        p.custom = it->second->output(out->value);
+        try {
+          p.custom = it->second->output(out->value);
+        } catch (const ModelError& e) {
+          throw ModelError(out->where, "probe '" + p.name + "': " + e.detail());
+        }
         if (unit.empty()) unit = output_unit(s.component_types.at(comp->value), out->value);
       }
       probe_names_.push_back(p.name);
@@ -416,6 +431,12 @@ std::map<std::string, double> case_overrides(const ModelSpec& spec, const CaseSp
     else params[name] = evaluate_constant_expression(value.value, params);
   }
   for (const auto& [name, expr] : c.sets) {
+    if (!params.count(name)) {
+      std::string list;
+      for (const auto& kv : params) list += (list.empty() ? "" : ", ") + kv.first;
+      throw ModelError(c.where, "case '" + c.name + "' sets unknown parameter '" + name + "' (parameters: " +
+                                    (list.empty() ? "none" : list) + ")");
+    }
     try {
       out[name] = evaluate_constant_expression(expr, params);
     } catch (const std::invalid_argument& e) {

@@ -111,8 +111,22 @@ std::vector<std::string> split_list(const std::string& s, char sep) {
 }
 
 ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
-  if (doc.Error())
-    throw ModelError({file, doc.ErrorLineNum()}, std::string("malformed XML: ") + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
+  if (doc.Error()) {
+    using tinyxml2::XMLError;
+    std::string what;
+    switch (doc.ErrorID()) {
+      case XMLError::XML_ERROR_EMPTY_DOCUMENT:
+        throw ModelError({file, 0}, "the file is empty; a model file starts with <model name=\"...\">");
+      case XMLError::XML_ERROR_PARSING_ATTRIBUTE: what = "an attribute is malformed or given twice"; break;
+      case XMLError::XML_ERROR_PARSING_ELEMENT: what = "an element is malformed or not closed"; break;
+      case XMLError::XML_ERROR_MISMATCHED_ELEMENT: what = "a closing tag does not match its opening tag"; break;
+      case XMLError::XML_ERROR_PARSING_COMMENT: what = "a comment is not closed"; break;
+      case XMLError::XML_ERROR_PARSING_TEXT: what = "text outside elements could not be read"; break;
+      case XMLError::XML_ELEMENT_DEPTH_EXCEEDED: what = "elements nested too deep"; break;
+      default: what = tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID()); break;
+    }
+    throw ModelError({file, doc.ErrorLineNum()}, "malformed XML: " + what);
+  }
   const auto* root = doc.RootElement();
   if (!root) throw ModelError({file, 1}, "no root element; a model file starts with <model name=\"...\">");
   ModelSpec spec;

@@ -4,6 +4,7 @@
 #include <tinyxml2.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -63,7 +64,12 @@ class AppTest : public ::testing::Test {
     return r;
   }
 
-  std::string p(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+  std::string p(const std::string& name) const {
+    std::string q(1, '\'');
+    q += (dir_ / name).string();
+    q += '\'';
+    return q;
+  }
 
   fs::path dir_;
 };
@@ -199,10 +205,10 @@ TEST_F(AppTest, ModesSweepMatchesClosedForm) {
 
 TEST_F(AppTest, ShardsMergeToTheFullSweep) {
   write("ms.xml", kMassSpring);
-  const std::string common = "sweep " + p("ms.xml") + " --range K=100:400:7 --range M=1:2:2 --quiet -o " + p("out");
-  ASSERT_EQ(run(common + " -j 1").code, 0);
-  ASSERT_EQ(run(common + " -j 2 --shard 1/2").code, 0);
-  ASSERT_EQ(run(common + " -j 3 --shard 2/2").code, 0);
+  const std::string common = "sweep " + p("ms.xml") + " --range K=100:400:7 --range M=1:2:2 --quiet";
+  ASSERT_EQ(run(common + " -j 1 -o " + p("out")).code, 0);
+  ASSERT_EQ(run(common + " -j 2 --shard 1/2 -o " + p("out")).code, 0);
+  ASSERT_EQ(run(common + " -j 3 --shard 2/2 -o " + p("out")).code, 0);
   const auto full = read_csv(dir_ / "out/sweep.csv");
   ASSERT_EQ(full.size(), 14u);
   EXPECT_EQ(full[1].at("K"), "100");  // row-major: the last range is fastest
@@ -235,8 +241,8 @@ TEST_F(AppTest, ShardsMergeToTheFullSweep) {
 
 TEST_F(AppTest, SimulateSweepMetrics) {
   write("d.xml", kDamped);
-  const auto r = run("sweep " + p("d.xml") + " --analysis simulate --range R=0.2:0.6:3 --metric peak=max_abs(x) "
-                     "--metric last=final(x) -j 2 -q -o " + p("out"));
+  const auto r = run("sweep " + p("d.xml") + " --analysis simulate --range R=0.2:0.6:3 --metric 'peak=max_abs(x)' "
+                     "--metric 'last=final(x)' -j 2 -q -o " + p("out"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = read_csv(dir_ / "out/sweep.csv");
   ASSERT_EQ(rows.size(), 3u);
@@ -278,19 +284,27 @@ TEST_F(AppTest, SimulateCasesAndPlots) {
   // The overlay plot: parses as XML, has the curves, and names each case in the legend.
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.LoadFile((dir_ / "all/overlay.svg").c_str()), tinyxml2::XML_SUCCESS);
-  const std::string svg = slurp(dir_ / "all/overlay.svg");
-  EXPECT_NE(svg.find("soft"), std::string::npos);
-  EXPECT_NE(svg.find("stiff"), std::string::npos);
-  int curves = 0;
+  // Text is stored as character references; tinyxml2 decodes them. Curves: points per stroke colour.
+  std::string text;
+  std::map<std::string, std::size_t> points_per_colour;
   std::vector<const tinyxml2::XMLElement*> stack{doc.RootElement()};
   while (!stack.empty()) {
     const auto* e = stack.back();
     stack.pop_back();
     const std::string tag = e->Name();
-    const char* d = e->Attribute(tag == "path" ? "d" : "points");
-    if ((tag == "path" || tag == "polyline") && d && std::string(d).size() > 400) ++curves;  // long: a data curve
+    if (tag == "tspan" && e->GetText()) text += std::string(e->GetText()) + "\n";
+    if (tag == "polyline" && e->Attribute("points") && e->Attribute("stroke")) {
+      const std::string pts = e->Attribute("points");
+      points_per_colour[e->Attribute("stroke")] += static_cast<std::size_t>(std::count(pts.begin(), pts.end(), ','));
+    }
     for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
   }
+  EXPECT_NE(text.find("Position of every case"), std::string::npos) << text;
+  EXPECT_NE(text.find("soft"), std::string::npos) << text;
+  EXPECT_NE(text.find("stiff"), std::string::npos) << text;
+  int curves = 0;
+  for (const auto& [colour, n] : points_per_colour)
+    if (colour != "#000000" && n >= 150) ++curves;  // 201 samples per case (axes are black, grid short)
   EXPECT_GE(curves, 2);
 
   const auto one = run("simulate " + p("d.xml") + " -q --case stiff -o " + p("one"));
@@ -309,7 +323,11 @@ TEST_F(AppTest, FailedRerunKeepsPreviousResults) {
   EXPECT_EQ(r.code, 3) << r.out << r.err;
   EXPECT_EQ(slurp(dir_ / "out/results.csv"), before);
   ASSERT_TRUE(fs::exists(dir_ / "out/results.csv.partial"));
-  EXPECT_EQ(last_line(slurp(dir_ / "out/results.csv.partial")).rfind("# PARTIAL", 0), 0u);
+  const std::string partial = slurp(dir_ / "out/results.csv.partial");
+  EXPECT_NE(partial.find("\n# PARTIAL: "), std::string::npos);
+  // The file must end with the "# PARTIAL: reason" comment line (a multi-line reason would leave
+  // lines that are neither CSV rows nor comments).
+  EXPECT_EQ(last_line(partial).rfind("# PARTIAL", 0), 0u) << "last line: " << last_line(partial);
   EXPECT_TRUE(fs::exists(dir_ / "out/run.json"));
   EXPECT_TRUE(fs::exists(dir_ / "out/run.partial.json"));
 }
@@ -327,8 +345,8 @@ TEST_F(AppTest, BadCommandLinesAndModels) {
     EXPECT_EQ(r.code, 2) << bad;
     EXPECT_NE(r.err.find("K/N"), std::string::npos) << r.err;
   }
-  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis simulate --metric peak=maxabs(x)").code, 2);
-  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis simulate --metric peak=max_abs(nope)").code, 2);
+  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis simulate --metric 'peak=maxabs(x)'").code, 2);
+  EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis simulate --metric 'peak=max_abs(nope)'").code, 2);
   EXPECT_EQ(run(sweep + " --range K=1:2:3 --analysis eigen").code, 2);
   const auto u = run(sweep + " --range WOB=0:400e3:3");
   EXPECT_EQ(u.code, 1);

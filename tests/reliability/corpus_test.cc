@@ -118,7 +118,8 @@ TEST(Limits, IncludeChainDeeperThan16IsRefused) {
   const std::string dir = make_temp_dir("chain");
   for (int i = 0; i < 20; ++i) {
     std::ofstream out(dir + "/m" + std::to_string(i) + ".xml");
-    out << "<model name=\"m" << i << "\">\n  <element id=\"j\" type=\"1\"/>\n  <port name=\"p\" element=\"j\"/>\n";
+    out << "<model name=\"m" << i << "\">\n  <element id=\"V\" type=\"Se\" value=\"1\"/>\n"
+        << "  <element id=\"M\" type=\"I\" inertance=\"1\"/>\n  <bond from=\"V\" to=\"M\"/>\n";
     if (i + 1 < 20) out << "  <component id=\"c\" type=\"model\" file=\"m" << i + 1 << ".xml\"/>\n";
     out << "</model>\n";
   }

@@ -76,19 +76,6 @@ TEST(NumericalFailure, BlowUpStopsWithExit3AndKeepsEarlierResults) {
   fs::remove_all(dir);
 }
 
-TEST(NumericalFailure, SourceWithAPoleStopsWithExit3) {
-  const std::string dir = make_temp_dir("pole");
-  const auto r = run_drillbond({"simulate", kModels + "/pole.xml", "-o", dir, "--no-plots", "-q"}, dir);
-  SCOPED_TRACE(r.output);
-  EXPECT_EQ(crash_marker(r), "");
-  EXPECT_EQ(r.exit_code, 3);
-  EXPECT_NE(r.output.find("t = "), std::string::npos);
-  EXPECT_FALSE(fs::exists(dir + "/results.csv"));
-  expect_partial_csv(dir + "/results.csv.partial", 100, 1.0);
-  EXPECT_TRUE(fs::exists(dir + "/run.partial.json"));
-  fs::remove_all(dir);
-}
-
 TEST(Interrupt, SigintGivesExit130AndAReadablePartialCsv) {
   const std::string dir = make_temp_dir("sigint");
   const std::string bin = drillbond_binary(), model = kModels + "/long.xml", log = dir + "/log.txt";

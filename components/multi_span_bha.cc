@@ -1,0 +1,372 @@
+#include "components/multi_span_bha.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace drillbond::components {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr std::size_t kMaxSections = 4, kMaxStabilizers = 4;
+
+std::string num(double v, int precision = 6) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+class ConstantOutput final : public OutputFunction {
+ public:
+  explicit ConstantOutput(double v) : v_(v) {}
+  void bind(const ModelLayout&) override {}
+  double value(const RunView&) const override { return v_; }
+
+ private:
+  double v_;
+};
+
+std::optional<std::size_t> numbered(const std::string& s, const std::string& prefix) {
+  if (s.size() <= prefix.size() || s.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+  std::size_t n = 0;
+  for (std::size_t i = prefix.size(); i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9' || n > 100000) return std::nullopt;
+    n = 10 * n + static_cast<std::size_t>(s[i] - '0');
+  }
+  if (n == 0) return std::nullopt;
+  return n;
+}
+
+std::string who(const ComponentArgs& a) { return "component '" + a.id + "': "; }
+
+std::vector<fe::BeamSection> read_sections(const ComponentArgs& a) {
+  std::vector<fe::BeamSection> out;
+  const double E = a.get("youngs_modulus"), rho = a.get("density");
+  const double rho_m = a.get("mud_density"), Ca = a.get("added_mass_coefficient");
+  bool ended = false;
+  for (std::size_t k = 1; k <= kMaxSections; ++k) {
+    const std::string p = "section" + std::to_string(k) + "_";
+    const double L = a.get(p + "length"), Do = a.get(p + "outer_diameter"), Di = a.get(p + "inner_diameter");
+    if (L == 0) {
+      ended = true;
+      continue;
+    }
+    if (ended)
+      throw ModelError(a.where, who(a) + p + "length = " + num(L) + " m but an earlier section has length 0: sections are "
+                                           "numbered from the bit upward without gaps");
+    if (!(Do > 0)) throw ModelError(a.where, who(a) + p + "outer_diameter must be > 0 for a section of length " + num(L) + " m");
+    if (Di >= Do)
+      throw ModelError(a.where, who(a) + p + "inner_diameter = " + num(Di) + " m must be smaller than " + p +
+                                    "outer_diameter = " + num(Do) + " m");
+    out.push_back(fe::tube_section(L, E, rho, Do, Di, rho_m, Ca));
+  }
+  if (out.empty()) throw ModelError(a.where, who(a) + "section1_length must be > 0");
+  return out;
+}
+
+fe::EndCondition end_condition(double v) { return static_cast<fe::EndCondition>(static_cast<int>(v)); }
+
+}  // namespace
+
+MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
+    : Component(a.id, a.where),
+      sections_(read_sections(a)),
+      profile_(a.get("wob"), a.get("density"), a.get("mud_density"), sections_) {
+  double L = 0;
+  for (const auto& s : sections_) L += s.length;
+  for (std::size_t k = 1; k <= kMaxStabilizers; ++k) {
+    const std::string name = "stabilizer" + std::to_string(k) + "_position";
+    const double s = a.get(name);
+    if (s == 0) continue;
+    if (!(s > 0 && s < L)) fail(name + " = " + num(s) + " m is not inside the BHA (0, " + num(L) + ") m (0 = unused)");
+    for (double o : stabilizers_)
+      if (std::fabs(o - s) < 1e-9 * L) fail(name + " = " + num(s) + " m duplicates another stabilizer");
+    stabilizers_.push_back(s);
+  }
+  std::sort(stabilizers_.begin(), stabilizers_.end());
+  if (a.get("torque") != 0.0)
+    fail("torque = " + num(a.get("torque")) + " N*m: the torque coupling of the two planes is not implemented yet; use 0");
+  n_modes_ = static_cast<std::size_t>(a.get("modes"));
+  planes_ = static_cast<std::size_t>(a.get("planes"));
+  initial_mode_ = static_cast<std::size_t>(a.get("initial_mode"));
+  eta0_ = a.get("initial_amplitude");
+  eta_dot0_y_ = a.get("initial_velocity_y");
+
+  fe::BeamModel model;
+  model.sections = sections_;
+  model.pinned_at = stabilizers_;
+  model.bit = end_condition(a.get("bit_condition"));
+  model.top = end_condition(a.get("top_condition"));
+  model.elements_per_span = static_cast<int>(a.get("elements_per_span"));
+  const fe::AxialForceProfile profile = profile_;
+  const double wob = a.get("wob");
+  if (a.get("include_weight") != 0.0) model.axial_force = [profile](double s) { return profile.effective(s); };
+  else if (wob != 0.0) model.axial_force = [wob](double) { return -wob; };
+  include_weight_ = a.get("include_weight") != 0.0;
+  try {
+    beam_ = fe::solve_beam(model, n_modes_);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  if (beam_.size() < n_modes_)
+    fail("modes = " + std::to_string(n_modes_) + " but the mesh has only " + std::to_string(beam_.size()) +
+         " free degrees of freedom; raise elements_per_span");
+  if (initial_mode_ > n_modes_ && (eta0_ != 0.0 || eta_dot0_y_ != 0.0))
+    fail("initial_mode = " + std::to_string(initial_mode_) + " but only " + std::to_string(n_modes_) + " modes are kept");
+
+  const double zeta = a.get("damping_ratio");
+  for (std::size_t n = 1; n <= n_modes_; ++n) {
+    const double m = beam_.modal_mass(n - 1), w2 = beam_.omega_squared(n - 1);
+    m_.push_back(m);
+    k_.push_back(m * w2);
+    c_.push_back(2.0 * zeta * m * std::sqrt(std::fabs(w2)));
+  }
+  for (const auto& p : a.points) {
+    const SourceLocation& loc = p.where.known() ? p.where : where();
+    const std::string w = "component '" + id() + "': point '" + p.name + "'";
+    if (!(p.x >= 0.0 && p.x <= L))
+      throw ModelError(loc, w + " at x = " + num(p.x) + " m is outside the BHA [0, " + num(L) + "] m (x from the bit)");
+    if (p.name.empty() || p.name.find('.') != std::string::npos || numbered(p.name, "mode") || numbered(p.name, "frequency"))
+      throw ModelError(loc, w + ": a point name must be non-empty, contain no '.', and not be 'mode<n>'");
+    points_.push_back({p.name, p.x, {false, false}});
+  }
+}
+
+double MultiSpanBha::axial_force(double s) const { return include_weight_ ? profile_.effective(s) : profile_.effective(0.0); }
+
+double MultiSpanBha::shape(std::size_t n, double s) const {
+  for (double st : stabilizers_)
+    if (std::fabs(s - st) < 1e-12 * length()) return 0.0;
+  const double v = beam_.shape(n - 1, s);
+  return std::fabs(v) < 1e-12 ? 0.0 : v;
+}
+
+const MultiSpanBha::Point* MultiSpanBha::find_point(const std::string& name) const {
+  for (const auto& p : points_)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+PortRef MultiSpanBha::use_port(const std::string& port) {
+  std::vector<std::string> names;
+  for (auto& p : points_) {
+    for (std::size_t pl = 0; pl < planes_; ++pl) {
+      const std::string full = p.name + (pl ? ".y" : ".x");
+      names.push_back(full);
+      if (port == full || (planes_ == 1 && port == p.name)) {
+        p.used[pl] = true;
+        return PortRef{id() + "." + full, true};
+      }
+    }
+  }
+  if (names.empty()) fail("has no port '" + port + "': its ports are '<point>.x' / '<point>.y' for <point name x/> children, and it has none");
+  unknown_port(port, names);
+}
+
+void MultiSpanBha::build(BondGraph& g) {
+  const auto element = [&](const std::string& eid, ElementKind kind, LawPtr law = nullptr, std::vector<double> x0 = {}) {
+    Element e;
+    e.id = eid;
+    e.kind = kind;
+    e.law = std::move(law);
+    e.initial_state = std::move(x0);
+    e.where = where();
+    e.origin = id();
+    g.add_element(std::move(e));
+  };
+  for (std::size_t pl = 0; pl < planes_; ++pl)
+    for (std::size_t n = 1; n <= n_modes_; ++n) {
+      const double m = m_[n - 1], k = k_[n - 1], c = c_[n - 1];
+      const double q0 = (pl == 0 && n == initial_mode_) ? eta0_ : 0.0;
+      element(mode_junction(pl, n), ElementKind::One);
+      const double p0 = (pl == 1 && n == initial_mode_) ? m * eta_dot0_y_ : 0.0;
+      element(mass_element(pl, n), ElementKind::I, std::make_shared<LinearLaw>(1.0 / m, true), {p0});
+      element(stiffness_element(pl, n), ElementKind::C, std::make_shared<LinearLaw>(k), {q0});
+      g.add_bond(mode_junction(pl, n), mass_element(pl, n), where());
+      g.add_bond(mode_junction(pl, n), stiffness_element(pl, n), where());
+      if (c > 0) {
+        element(damping_element(pl, n), ElementKind::R, std::make_shared<LinearLaw>(c));
+        g.add_bond(mode_junction(pl, n), damping_element(pl, n), where());
+      }
+    }
+  for (const auto& p : points_)
+    for (std::size_t pl = 0; pl < planes_; ++pl) {
+      if (!p.used[pl]) continue;
+      const std::string base = id() + "." + p.name + (pl ? ".y" : ".x");
+      element(base, ElementKind::One);
+      element(base + ".sum", ElementKind::Zero);
+      for (std::size_t n = 1; n <= n_modes_; ++n) {
+        const std::string tf = base + ".tf" + std::to_string(n);
+        element(tf, ElementKind::TF, std::make_shared<ConstantLaw>(shape(n, p.x)));
+        g.add_bond(mode_junction(pl, n), tf, where());
+        g.add_bond(tf, base + ".sum", where());
+      }
+      g.add_bond(base + ".sum", base, where());
+    }
+}
+
+std::optional<double> MultiSpanBha::initial_displacement(const std::string& port) const {
+  for (const auto& p : points_) {
+    if (port == p.name + ".x" || (planes_ == 1 && port == p.name))
+      return initial_mode_ <= n_modes_ ? shape(initial_mode_, p.x) * eta0_ : 0.0;
+    if (port == p.name + ".y") return 0.0;
+  }
+  return std::nullopt;
+}
+
+std::shared_ptr<OutputFunction> MultiSpanBha::output(const std::string& name) const {
+  // "<point>.<plane>.<what>" or "<point>.radial"
+  const auto first = name.find('.');
+  if (first != std::string::npos) {
+    const std::string head = name.substr(0, first), rest = name.substr(first + 1);
+    if (const Point* p = find_point(head)) {
+      const auto lin = [&](std::size_t pl, bool velocity) {
+        std::vector<std::string> elems;
+        std::vector<double> coefs;
+        for (std::size_t n = 1; n <= n_modes_; ++n) {
+          const double phi = shape(n, p->x);
+          elems.push_back(velocity ? mass_element(pl, n) : stiffness_element(pl, n));
+          coefs.push_back(velocity ? phi / m_[n - 1] : phi);
+        }
+        return std::make_shared<LinearStateOutput>(elems, coefs);
+      };
+      for (std::size_t pl = 0; pl < planes_; ++pl) {
+        const std::string axis = pl ? "y" : "x";
+        if (rest == axis + ".displacement") return lin(pl, false);
+        if (rest == axis + ".velocity") return lin(pl, true);
+      }
+      if (planes_ == 1 && rest == "displacement") return lin(0, false);
+      if (planes_ == 1 && rest == "velocity") return lin(0, true);
+      if (rest == "radial") {
+        std::vector<std::string> elems;
+        std::vector<double> phi;
+        for (std::size_t pl = 0; pl < planes_; ++pl)
+          for (std::size_t n = 1; n <= n_modes_; ++n) {
+            elems.push_back(stiffness_element(pl, n));
+            phi.push_back(shape(n, p->x));
+          }
+        const std::size_t N = n_modes_, P = planes_;
+        return std::make_shared<StateFunctionOutput>(elems, [N, P, phi](double, const std::vector<double>& s) {
+          double x = 0, y = 0;
+          for (std::size_t n = 0; n < N; ++n) x += phi[n] * s[n];
+          if (P == 2)
+            for (std::size_t n = 0; n < N; ++n) y += phi[N + n] * s[N + n];
+          return std::sqrt(x * x + y * y);
+        });
+      }
+    }
+    if (const auto n = numbered(head, "mode"); n && *n <= n_modes_)
+      for (std::size_t pl = 0; pl < planes_; ++pl)
+        if (rest == std::string(pl ? "y" : "x") + ".displacement")
+          return std::make_shared<LinearStateOutput>(std::vector{stiffness_element(pl, *n)}, std::vector{1.0});
+  }
+  if (const auto n = numbered(name, "frequency"); n && *n <= n_modes_) return std::make_shared<ConstantOutput>(frequency(*n));
+  if (name == "participation") return std::make_shared<ConstantOutput>(participation());
+  std::vector<std::string> known;
+  for (const auto& p : points_) {
+    for (std::size_t pl = 0; pl < planes_; ++pl) {
+      known.push_back(p.name + (pl ? ".y" : ".x") + ".displacement");
+      known.push_back(p.name + (pl ? ".y" : ".x") + ".velocity");
+    }
+    known.push_back(p.name + ".radial");
+  }
+  const std::string range = " (n = 1.." + std::to_string(n_modes_) + ")";
+  known.push_back("mode<n>.x.displacement" + range);
+  known.push_back("frequency<n>" + range);
+  known.push_back("participation");
+  unknown_output(name, known);
+}
+
+std::vector<std::string> MultiSpanBha::notes() const {
+  std::vector<std::string> out;
+  std::string f = "lateral modes (FE, " + std::to_string(beam_.element_count()) + " elements):";
+  for (std::size_t n = 1; n <= n_modes_; ++n)
+    f += (n > 1 ? "," : "") + std::string(" f") + std::to_string(n) + " = " + num(frequency(n), 4) + " Hz";
+  f += "; effective-mass participation of the retained modes " + num(100 * participation(), 4) + " %";
+  out.push_back(f);
+  if (participation() < 0.9)
+    out.push_back("the " + std::to_string(n_modes_) + " retained modes carry only " + num(100 * participation(), 3) +
+                  " % of the lateral mass (< 90 %): raise 'modes' for forced response at the points");
+  std::vector<std::size_t> unstable;
+  for (std::size_t n = 1; n <= n_modes_; ++n)
+    if (k_[n - 1] < 0 && std::fabs(beam_.omega_squared(n - 1)) > 1e-9 * std::fabs(beam_.omega_squared(n_modes_ - 1)))
+      unstable.push_back(n);
+  if (!unstable.empty()) {
+    std::string s = "mode";
+    for (std::size_t n : unstable) s += " " + std::to_string(n);
+    out.push_back(s + " has negative modal stiffness: the effective axial compression buckles the BHA (contacts bound it)");
+  }
+  if (const double np = profile_.neutral_point(); include_weight_ && np > 0 && np < length())
+    out.push_back("neutral point of the effective axial force at " + num(np, 4) + " m from the bit, inside the BHA");
+  for (const auto& p : points_)
+    for (std::size_t n = 1; n <= n_modes_; ++n)
+      if (shape(n, p.x) == 0.0) {
+        out.push_back("point '" + p.name + "' at x = " + num(p.x) + " m is a node of mode " + std::to_string(n));
+        break;
+      }
+  return out;
+}
+
+void register_multi_span_bha() {
+  ComponentInfo info;
+  info.type = "MultiSpanBha";
+  info.summary =
+      "BHA of up to 4 tubular sections over up to 4 stabilizers (pinned), lateral motion in 1 or 2 planes, under the "
+      "effective axial force -WOB + buoyed weight; N modes from a Hermite beam FE eigen-analysis. Points add ports "
+      "'<point>.x', '<point>.y' (x = distance from the bit).";
+  info.accepts_points = true;
+  const double inf = 1e300;
+  std::vector<ParameterInfo> ps;
+  for (std::size_t k = 1; k <= kMaxSections; ++k) {
+    const std::string p = "section" + std::to_string(k) + "_";
+    const std::string which = k == 1 ? " (the lowest, at the bit)" : " (0 = unused)";
+    ps.push_back({p + "length", "m", "length of section " + std::to_string(k) + which,
+                  k == 1 ? std::optional<double>() : std::optional<double>(0.0), 0, inf, k == 1});
+    ps.push_back({p + "outer_diameter", "m", "outer diameter of section " + std::to_string(k),
+                  k == 1 ? std::optional<double>() : std::optional<double>(0.0), 0, inf});
+    ps.push_back({p + "inner_diameter", "m", "bore of section " + std::to_string(k) + " (0 = solid)", 0.0, 0, inf});
+  }
+  for (std::size_t k = 1; k <= kMaxStabilizers; ++k)
+    ps.push_back({"stabilizer" + std::to_string(k) + "_position", "m",
+                  "distance of stabilizer " + std::to_string(k) + " from the bit (a pinned support, w = 0); 0 = unused", 0.0, 0, inf});
+  const std::vector<ParameterInfo> rest = {
+      {"youngs_modulus", "Pa", "Young's modulus E (all sections)", 210e9, 0, inf, true},
+      {"density", "kg/m^3", "steel density (all sections)", 7850.0, 0, inf, true},
+      {"mud_density", "kg/m^3", "mud density: buoyancy in w_b and added + internal mud mass", 0.0, 0, inf},
+      {"added_mass_coefficient", "1", "Ca: annular added mass = Ca x displaced mud", 1.0, 0, 10},
+      {"bit_condition", "1", "lateral end condition at the bit: 0 pinned, 1 fixed, 2 free", 0.0, 0, 2, false, true},
+      {"top_condition", "1", "lateral end condition at the top of the last section: 0 pinned, 1 fixed, 2 free", 0.0, 0, 2, false, true},
+      {"wob", "N", "weight on bit; N_eff(s) = -wob + int (rho - rho_m) g A ds (tension positive)", 0.0},
+      {"include_weight", "1", "1: N_eff includes the buoyed weight; 0: constant N = -wob (for checks)", 1.0, 0, 1, false, true},
+      {"elements_per_span", "1", "beam elements between consecutive supports", 20.0, 1, 2000, false, true},
+      {"modes", "1", "lateral modes kept per plane", 6.0, 1, 200, false, true},
+      {"damping_ratio", "1", "modal damping ratio: c_n = 2 zeta m_n |w_n|", 0.0, 0, 10},
+      {"torque", "N*m", "drive torque coupling the planes (not implemented yet: must be 0)", 0.0},
+      {"planes", "1", "1 (x only) or 2 (x and y, identical stiffness)", 2.0, 1, 2, false, true},
+      {"initial_amplitude", "m", "initial modal displacement of mode initial_mode in plane x", 0.0},
+      {"initial_velocity_y", "m/s", "initial modal velocity of mode initial_mode in plane y (starts a whirl orbit)", 0.0},
+      {"initial_mode", "1", "the mode given initial_amplitude / initial_velocity_y", 1.0, 1, 200, false, true},
+  };
+  ps.insert(ps.end(), rest.begin(), rest.end());
+  info.parameters = std::move(ps);
+  info.ports = {{"<point>.x / <point>.y",
+                 "one per <point name x> and plane: a 1-junction whose flow is the lateral velocity there (sum phi_n "
+                 "eta_n'); its effort a lateral force. Force sources connect into it, contacts from it."}};
+  info.outputs = {
+      {"<point>.x.displacement", "m", "w_x(s) = sum phi_n(s) eta_xn"},
+      {"<point>.y.displacement", "m", "w_y(s)"},
+      {"<point>.x.velocity", "m/s", "sum phi_n(s) p_xn / m_n"},
+      {"<point>.y.velocity", "m/s", "sum phi_n(s) p_yn / m_n"},
+      {"<point>.radial", "m", "sqrt(w_x^2 + w_y^2)"},
+      {"mode<n>.x.displacement", "m", "modal displacement eta_n in plane x (y likewise)"},
+      {"frequency<n>", "Hz", "FE natural frequency of mode n under the axial force (negative: statically unstable)"},
+      {"participation", "1", "sum of the retained modes' effective lateral mass fractions"},
+  };
+  register_component(std::move(info), [](const ComponentArgs& a) { return std::make_unique<MultiSpanBha>(a); });
+}
+
+}  // namespace drillbond::components

@@ -1,0 +1,67 @@
+#pragma once
+// MultiSpanBha: lateral vibration of a BHA of up to 4 tubular sections over up to 4 stabilizers
+// (pinned supports), bit and top ends pinned / fixed / free, under the effective axial force of
+// WOB and buoyed weight, in one or two lateral planes. The modes come from a Hermite finite-element
+// eigen-analysis (components/beam_fe.h) and are exposed as a modal bond graph like ModalBeamSpan.
+// See docs/components/MultiSpanBha.md.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "components/beam_fe.h"
+#include "components/component.h"
+
+namespace drillbond::components {
+
+class MultiSpanBha final : public Component {
+ public:
+  explicit MultiSpanBha(const ComponentArgs& args);
+
+  PortRef use_port(const std::string& port) override;
+  void build(BondGraph& graph) override;
+  std::shared_ptr<OutputFunction> output(const std::string& name) const override;
+  std::optional<double> initial_displacement(const std::string& port) const override;
+  std::vector<std::string> notes() const override;
+
+  std::size_t modes() const { return n_modes_; }
+  std::size_t planes() const { return planes_; }
+  const fe::BeamModes& beam() const { return beam_; }
+  double length() const { return beam_.length(); }
+  double frequency(std::size_t n) const { return beam_.frequency_hz(n - 1); }  // n = 1..modes [Hz]
+  double modal_mass(std::size_t n) const { return m_[n - 1]; }
+  double modal_stiffness(std::size_t n) const { return k_[n - 1]; }
+  double modal_damping(std::size_t n) const { return c_[n - 1]; }
+  double shape(std::size_t n, double s) const;  // phi_n(s), exact 0 at supports
+  double participation() const { return beam_.participation_sum(n_modes_); }
+  double axial_force(double s) const;  // N_eff used, tension positive
+
+  // Element ids; plane 0 = x, 1 = y.
+  std::string mode_junction(std::size_t plane, std::size_t n) const {
+    return id() + (plane ? ".y" : ".x") + ".mode" + std::to_string(n);
+  }
+  std::string mass_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".mass"; }
+  std::string stiffness_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".stiffness"; }
+  std::string damping_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".damping"; }
+
+ private:
+  struct Point {
+    std::string name;
+    double x = 0;
+    bool used[2] = {false, false};
+  };
+  const Point* find_point(const std::string& name) const;
+  std::vector<fe::BeamSection> sections_;
+  std::vector<double> stabilizers_;
+  fe::AxialForceProfile profile_;
+  fe::BeamModes beam_;
+  std::vector<Point> points_;
+  std::size_t n_modes_ = 0, planes_ = 2;
+  std::size_t initial_mode_ = 1;
+  double eta0_ = 0, eta_dot0_y_ = 0;
+  bool include_weight_ = true;
+  std::vector<double> m_, k_, c_;
+};
+
+void register_multi_span_bha();
+
+}  // namespace drillbond::components

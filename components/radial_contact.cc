@@ -1,0 +1,239 @@
+#include "components/radial_contact.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace drillbond::components {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+RadialContactLaw::RadialContactLaw(double c, double K, double e) : Law(2, 2), c_(c), K_(K), e_(e) {}
+
+double RadialContactLaw::force(double r) const {
+  const double d = r - c_;
+  if (d <= 0) return 0.0;
+  return e_ == 1.0 ? K_ * d : K_ * std::pow(d, e_);
+}
+
+void RadialContactLaw::evaluate(const double* in, double* out, const LawContext&) const {
+  const double r = std::hypot(in[0], in[1]);
+  const double F = force(r);
+  if (F == 0.0) {
+    out[0] = out[1] = 0.0;
+    return;
+  }
+  out[0] = F * in[0] / r;
+  out[1] = F * in[1] / r;
+}
+
+double RadialContactLaw::stored_energy(const double* in, const LawContext&) const {
+  const double d = std::hypot(in[0], in[1]) - c_;
+  return d > 0 ? K_ / (e_ + 1.0) * std::pow(d, e_ + 1.0) : 0.0;
+}
+
+void RadialContactLaw::event_functions(const double* in, double* g, const LawContext&) const {
+  g[0] = std::hypot(in[0], in[1]) - c_;
+}
+
+std::string RadialContactLaw::describe(const std::vector<std::string>& n) const {
+  const std::string x = n.size() > 0 ? n[0] : "x", y = n.size() > 1 ? n[1] : "y";
+  const std::string r = "hypot(" + x + ", " + y + ")";
+  return num(K_) + " * pos(" + r + " - " + num(c_) + ")^" + num(e_) + " * (" + x + ", " + y + ") / " + r;
+}
+
+RadialFrictionLaw::RadialFrictionLaw(std::string field_id, double c, double K, double e, double mu, double rc, double omega,
+                                     double v_reg)
+    : Law(2, 2), field_(std::move(field_id)), normal_(c, K, e), mu_(mu), rc_(rc), omega_(omega), vreg_(v_reg) {}
+
+void RadialFrictionLaw::bind(const StateResolver& states) {
+  const auto x = states.find_state(field_ + ".state1"), y = states.find_state(field_ + ".state2");
+  if (!x || !y) throw std::invalid_argument("friction law cannot find the states of C-field '" + field_ + "'");
+  ix_ = *x;
+  iy_ = *y;
+}
+
+void RadialFrictionLaw::force(double x, double y, double vx, double vy, double out[2]) const {
+  const double r = std::hypot(x, y), F = normal_.force(r);
+  if (F == 0.0) {
+    out[0] = out[1] = 0.0;
+    return;
+  }
+  const double tx = -y / r, ty = x / r;
+  const double vt = rc_ * omega_ + vx * tx + vy * ty;
+  const double Ft = mu_ * F * std::tanh(vt / vreg_);
+  out[0] = Ft * tx;
+  out[1] = Ft * ty;
+}
+
+void RadialFrictionLaw::evaluate(const double* in, double* out, const LawContext& ctx) const {
+  force(ctx.x[ix_], ctx.x[iy_], in[0], in[1], out);
+}
+
+std::string RadialFrictionLaw::describe(const std::vector<std::string>& n) const {
+  const std::string fx = n.size() > 0 ? n[0] : "f1", fy = n.size() > 1 ? n[1] : "f2";
+  return num(mu_) + " * F_n(" + field_ + ") * tanh((" + num(rc_ * omega_) + " + t.(" + fx + ", " + fy + ")) / " + num(vreg_) +
+         ") * t, t = (-y, x)/r";
+}
+
+RadialContact::RadialContact(const ComponentArgs& a)
+    : Component(a.id, a.where),
+      c_(a.get("clearance")),
+      K_(a.get("stiffness")),
+      e_(a.get("exponent")),
+      mu_(a.get("friction")),
+      rc_(a.get("collar_radius")),
+      omega_(a.get("rpm") * 2.0 * std::numbers::pi / 60.0),
+      vreg_(a.get("friction_velocity")) {}
+
+PortRef RadialContact::use_port(const std::string& port) {
+  if (port != "x" && port != "y") unknown_port(port, {"x", "y"});
+  const int k = port == "x" ? 0 : 1;
+  if (connected_[k])
+    fail("port '" + port + "' is connected more than once; a wall acts on one point: use one RadialContact per point");
+  connected_[k] = true;
+  return PortRef{id() + "." + port, false};
+}
+
+void RadialContact::set_peer_initial_displacement(const std::string& port, double value) {
+  if (port == "x") x0_ = value;
+  if (port == "y") y0_ = value;
+}
+
+void RadialContact::build(BondGraph& g) {
+  if (!connected_[0] || !connected_[1])
+    fail(std::string("port '") + (connected_[0] ? "y" : "x") + "' is not connected; connect both planes of a point: <connect from=\"bha.p.x\" to=\"" +
+         id() + ".x\"/> and from=\"bha.p.y\" to=\"" + id() + ".y\"");
+  const auto element = [&](const std::string& eid, ElementKind kind, LawPtr law, std::vector<double> x0) {
+    Element e;
+    e.id = eid;
+    e.kind = kind;
+    e.law = std::move(law);
+    e.initial_state = std::move(x0);
+    e.where = where();
+    e.origin = id();
+    g.add_element(std::move(e));
+  };
+  element(id() + ".x", ElementKind::One, nullptr, {});
+  element(id() + ".y", ElementKind::One, nullptr, {});
+  element(field_element(), ElementKind::CField, std::make_shared<RadialContactLaw>(c_, K_, e_), {x0_, y0_});
+  g.add_bond(id() + ".x", field_element(), where());
+  g.add_bond(id() + ".y", field_element(), where());
+  if (mu_ > 0) {
+    element(friction_element(), ElementKind::RField,
+            std::make_shared<RadialFrictionLaw>(field_element(), c_, K_, e_, mu_, rc_, omega_, vreg_), {});
+    g.add_bond(id() + ".x", friction_element(), where());
+    g.add_bond(id() + ".y", friction_element(), where());
+  }
+}
+
+std::shared_ptr<OutputFunction> RadialContact::output(const std::string& name) const {
+  const double c = c_;
+  const RadialContactLaw law(c_, K_, e_);
+  const auto fn = [&](StateFunctionOutput::Fn f) {
+    // The field's two states: state_index(field, port).
+    class FieldOutput final : public OutputFunction {
+     public:
+      FieldOutput(std::string el, StateFunctionOutput::Fn f) : el_(std::move(el)), f_(std::move(f)) {}
+      void bind(const ModelLayout& l) override {
+        i_ = l.state_index(el_, 0);
+        j_ = l.state_index(el_, 1);
+      }
+      double value(const RunView& r) const override {
+        buf_[0] = r.x[i_];
+        buf_[1] = r.x[j_];
+        return f_(r.t, buf_);
+      }
+
+     private:
+      std::string el_;
+      StateFunctionOutput::Fn f_;
+      std::size_t i_ = 0, j_ = 0;
+      mutable std::vector<double> buf_ = std::vector<double>(2);
+    };
+    return std::make_shared<FieldOutput>(field_element(), std::move(f));
+  };
+  if (name == "radial_deflection") return fn([](double, const std::vector<double>& s) { return std::hypot(s[0], s[1]); });
+  if (name == "penetration")
+    return fn([c](double, const std::vector<double>& s) { return std::max(0.0, std::hypot(s[0], s[1]) - c); });
+  if (name == "force") return fn([law](double, const std::vector<double>& s) { return law.force(std::hypot(s[0], s[1])); });
+  if (name == "in_contact") return fn([c](double, const std::vector<double>& s) { return std::hypot(s[0], s[1]) > c ? 1.0 : 0.0; });
+  if (name == "orbit_angle") return fn([](double, const std::vector<double>& s) { return std::atan2(s[1], s[0]); });
+  if (name == "force_x") return std::make_shared<BondVariableOutput>(field_element(), BondVariableOutput::Which::Effort, 1.0, 0);
+  if (name == "force_y") return std::make_shared<BondVariableOutput>(field_element(), BondVariableOutput::Which::Effort, 1.0, 1);
+  if (name == "friction_power" && mu_ > 0) {
+    class P final : public OutputFunction {
+     public:
+      explicit P(std::string el) : el_(std::move(el)) {}
+      void bind(const ModelLayout& l) override {
+        for (std::size_t k = 0; k < 2; ++k) {
+          e_[k] = l.effort_slot(el_, k);
+          f_[k] = l.flow_slot(el_, k);
+          s_[k] = l.inward_sign(el_, k);
+        }
+      }
+      double value(const RunView& r) const override {
+        return s_[0] * r.vars[e_[0]] * r.vars[f_[0]] + s_[1] * r.vars[e_[1]] * r.vars[f_[1]];
+      }
+
+     private:
+      std::string el_;
+      std::size_t e_[2] = {0, 0}, f_[2] = {0, 0};
+      double s_[2] = {1, 1};
+    };
+    return std::make_shared<P>(friction_element());
+  }
+  unknown_output(name, {"radial_deflection", "penetration", "force", "in_contact", "orbit_angle", "force_x", "force_y",
+                        "friction_power (friction > 0)"});
+}
+
+std::vector<std::string> RadialContact::notes() const {
+  std::vector<std::string> out;
+  const double r0 = std::hypot(x0_, y0_);
+  if (r0 > c_) out.push_back("starts in contact: initial radial deflection " + num(r0) + " m exceeds the clearance " + num(c_) + " m");
+  if (mu_ > 0 && omega_ != 0 && rc_ == 0)
+    out.push_back("friction with rpm != 0 but collar_radius = 0: the collar's surface speed is ignored");
+  return out;
+}
+
+void register_radial_contact() {
+  ComponentInfo info;
+  info.type = "RadialContact";
+  info.summary =
+      "Wellbore wall around a point in two lateral planes: radial force F = K pos(r - c)^e along (x, y)/r (a 2-port "
+      "C-field), optional Coulomb friction mu F against the rotating collar surface (a 2-port R-field).";
+  const double inf = 1e300;
+  info.parameters = {
+      {"clearance", "m", "radial clearance c = (D_hole - D_o)/2", std::nullopt, 0, inf, true},
+      {"stiffness", "N/m^e", "contact stiffness K", std::nullopt, 0, inf, true},
+      {"exponent", "1", "force exponent e (1.5 Hertz, 1 linear)", 1.5, 1, 3},
+      {"friction", "1", "Coulomb friction coefficient mu (0 = none)", 0.0, 0, 2},
+      {"collar_radius", "m", "collar outer radius r_c (surface speed r_c Omega)", 0.0, 0, inf},
+      {"rpm", "rev/min", "rotary speed of the collar, counter-clockwise from +x to +y", 0.0},
+      {"friction_velocity", "m/s", "regularisation: tanh(v_t / v_reg) replaces sign(v_t)", 1e-3, 0, inf, true},
+  };
+  info.ports = {{"x", "1-junction at the point's x velocity; effort = x force exerted by the string on the wall. "
+                      "<connect from=\"bha.p.x\" to=\"wall.x\"/>"},
+                {"y", "same for y"}};
+  info.outputs = {
+      {"radial_deflection", "m", "r = sqrt(x^2 + y^2) seen by the wall"},
+      {"penetration", "m", "pos(r - c)"},
+      {"force", "N", "normal force K pos(r - c)^e"},
+      {"in_contact", "1", "1 while r > c"},
+      {"orbit_angle", "rad", "atan2(y, x)"},
+      {"force_x", "N", "x component of the normal force on the wall"},
+      {"force_y", "N", "y component"},
+      {"friction_power", "W", "power into the friction R-field (negative when the rotating collar drives whirl)"},
+  };
+  register_component(std::move(info), [](const ComponentArgs& a) { return std::make_unique<RadialContact>(a); });
+}
+
+}  // namespace drillbond::components

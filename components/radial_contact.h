@@ -1,0 +1,70 @@
+#pragma once
+// RadialContact: the wellbore wall around a point in two lateral planes. A 2-port C-field maps the
+// point's displacement (x, y) to the radial contact force F = K pos(r - c)^e along (x, y)/r, and an
+// optional 2-port R-field adds Coulomb friction mu F against the sliding of the rotating collar on
+// the wall. See docs/components/RadialContact.md.
+#include <string>
+#include <vector>
+
+#include "components/component.h"
+
+namespace drillbond::components {
+
+// C-field law: q = (x, y) -> e = F(r) (x/r, y/r), F = K pos(r - c)^e. Event g = r - c.
+class RadialContactLaw final : public Law {
+ public:
+  RadialContactLaw(double clearance, double stiffness, double exponent);
+  void evaluate(const double* in, double* out, const LawContext& ctx) const override;
+  double stored_energy(const double* in, const LawContext& ctx) const override;  // K/(e+1) delta^(e+1)
+  std::size_t event_count() const override { return 1; }
+  void event_functions(const double* in, double* g, const LawContext& ctx) const override;
+  std::string describe(const std::vector<std::string>& input_names) const override;
+  double force(double r) const;  // K pos(r - c)^e
+
+ private:
+  double c_, K_, e_;
+};
+
+// R-field law, resistance form: f = (x', y') -> e = mu F tanh(v_t / v_reg) t, t = (-y, x)/r the
+// tangential unit vector, v_t = r_collar Omega + (x y' - y x')/r the sliding velocity of the collar
+// surface against the wall (rotation about +z, x -> y positive). e is the force the string exerts
+// on the wall; the wall's friction on the string is -e. Reads (x, y) from the C-field's states.
+class RadialFrictionLaw final : public Law {
+ public:
+  RadialFrictionLaw(std::string field_id, double clearance, double stiffness, double exponent, double mu,
+                    double collar_radius, double omega, double v_reg);
+  void evaluate(const double* in, double* out, const LawContext& ctx) const override;
+  void bind(const StateResolver& states) override;
+  bool depends_on_state() const override { return true; }
+  std::string describe(const std::vector<std::string>& input_names) const override;
+  // (e_x, e_y) at displacement (x, y) and velocity (vx, vy).
+  void force(double x, double y, double vx, double vy, double out[2]) const;
+
+ private:
+  std::string field_;
+  std::size_t ix_ = 0, iy_ = 0;
+  RadialContactLaw normal_;
+  double mu_, rc_, omega_, vreg_;
+};
+
+class RadialContact final : public Component {
+ public:
+  explicit RadialContact(const ComponentArgs& args);
+  PortRef use_port(const std::string& port) override;
+  void build(BondGraph& graph) override;
+  std::shared_ptr<OutputFunction> output(const std::string& name) const override;
+  void set_peer_initial_displacement(const std::string& port, double value) override;
+  std::vector<std::string> notes() const override;
+
+  std::string field_element() const { return id() + ".wall"; }
+  std::string friction_element() const { return id() + ".friction"; }
+
+ private:
+  double c_, K_, e_, mu_, rc_, omega_, vreg_;
+  double x0_ = 0, y0_ = 0;
+  bool connected_[2] = {false, false};
+};
+
+void register_radial_contact();
+
+}  // namespace drillbond::components

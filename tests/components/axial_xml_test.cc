@@ -1,0 +1,90 @@
+// The axial components (HoistingSpring, AxialRod, ShockSub, BitRock) through the XML path.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../graph/rk4.h"
+#include "graph/compiled_model.h"
+#include "xml/model_file.h"
+
+namespace drillbond {
+namespace {
+
+const char* kString = R"(<model name="axial_string">
+  <parameter name="k_ss" value="5e6"/>
+  <component id="hoist" type="HoistingSpring" stiffness="5e7" damping="1e5"/>
+  <component id="pipe" type="AxialRod" length="300" youngs_modulus="207e9" density="7850" outer_diameter="0.127"
+             inner_diameter="0.1086" segments="15"/>
+  <component id="ss" type="ShockSub" stiffness="k_ss" damping="2e4"/>
+  <component id="collars" type="AxialRod" length="60" youngs_modulus="207e9" density="7850" outer_diameter="0.2032"
+             inner_diameter="0.0714" segments="6" damping_per_length="20"/>
+  <component id="rock" type="BitRock" wob="1e5" rock_stiffness="5e8" rock_damping="1e5" profile_amplitude="1e-3" rpm="120"/>
+  <connect from="hoist.port" to="pipe.top"/>
+  <connect from="pipe.bottom" to="ss.top"/>
+  <connect from="ss.bottom" to="collars.top"/>
+  <connect from="collars.bottom" to="rock.bit"/>
+  <probe name="F" component="rock" output="cutting_force"/>
+  <probe name="stroke" component="ss" output="stroke"/>
+  <probe name="hook" component="hoist" output="hook_load_variation"/>
+  <probe name="u_bit" component="collars" output="bottom.displacement"/>
+  <probe name="contact" component="rock" output="in_contact"/>
+  <simulation t_end="0.2" dt_out="1e-3"/>
+</model>)";
+
+TEST(AxialXml, FullStringLoadsRunsAndAuditCloses) {
+  auto built = xml::load_string(kString);
+  ASSERT_TRUE(built.model);
+  auto& m = *built.model;
+  EXPECT_EQ(m.probe_count(), 5u);
+  EXPECT_EQ(built.probe_names.front(), "F");
+  const auto x = testing::rk4(m, 0.2, 10000);
+  std::vector<double> y(m.probe_count());
+  m.sample_outputs(0.2, x.data(), y.data());
+  EXPECT_GE(y[0], 0.0);
+  const auto audit = m.energy_audit(0.2, x.data());
+  EXPECT_LT(std::fabs(audit.residual), 1e-6 * std::max({audit.stored, audit.supplied, audit.dissipated}));
+}
+
+TEST(AxialXml, ParameterOverrideReachesTheComponent) {
+  xml::BuildOptions opt;
+  opt.overrides["k_ss"] = 1e7;
+  auto built = xml::load_string(kString, opt);
+  EXPECT_DOUBLE_EQ(built.parameters.at("k_ss"), 1e7);
+}
+
+// The brief's minimal example: a rod on a shock sub whose bottom is left unconnected (held fixed).
+TEST(AxialXml, RodOnShockSubExample) {
+  auto built = xml::load_string(R"(<model name="m"><parameter name="k" value="1e6"/>
+    <component id="ss" type="ShockSub" stiffness="k" damping="1e3"/>
+    <component id="rod" type="AxialRod" length="100" youngs_modulus="207e9" density="7850" outer_diameter="0.2032"
+               inner_diameter="0.0714" segments="20"/>
+    <connect from="rod.bottom" to="ss.top"/>
+    <probe name="F" component="ss" output="force"/>
+    <simulation t_end="1" dt_out="1e-3"/></model>)");
+  ASSERT_TRUE(built.model);
+  EXPECT_EQ(built.model->probe_count(), 1u);
+}
+
+TEST(AxialXml, ComponentErrorsCarryTheLine) {
+  try {
+    xml::load_string("<model name=\"m\">\n<component id=\"rod\" type=\"AxialRod\" length=\"-1\" outer_diameter=\"0.1\"/>\n</model>");
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(":2:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'length' = -1 must be > 0"), std::string::npos) << msg;
+  }
+  try {
+    xml::load_string("<model name=\"m\">\n<component id=\"rod\" type=\"AxialRod\" length=\"10\" outer_diameter=\"0.1\" "
+                     "inner_diameter=\"0.1\"/>\n</model>");
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("must be smaller than outer_diameter"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace drillbond

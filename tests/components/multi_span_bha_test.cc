@@ -1,0 +1,286 @@
+// MultiSpanBha: FE modes exposed as a modal bond graph. Checks against closed forms (one pinned-pinned
+// span, Blevins table 8-1; Euler factor 1 - P/P_n), against a direct fe::solve_beam of the same BHA,
+// and the compiled model's own eigenvalues (both planes). RK4 below is local, independent of sim/.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "components/beam_fe.h"
+#include "components/component.h"
+#include "components/multi_span_bha.h"
+#include "graph/compiled_model.h"
+
+namespace drillbond {
+namespace {
+
+namespace dc = drillbond::components;
+
+struct Assembly {
+  struct Conn {
+    std::string from, to;  // "comp.port", or a raw element id in `graph` (no '.' lookup then)
+  };
+  std::vector<std::pair<std::string, std::unique_ptr<dc::Component>>> parts;
+  std::vector<Conn> conns;
+  std::vector<ProbeSpec> probes;
+  BondGraph graph;  // tests may add plain elements here before compile()
+
+  dc::Component& add(const std::string& type, const std::string& id, const std::map<std::string, double>& params,
+                     std::vector<dc::PointSpec> points = {}) {
+    std::map<std::string, dc::RawParameter> raw;
+    for (const auto& [k, v] : params) raw[k] = dc::RawParameter{v, {}};
+    parts.emplace_back(id, dc::create_component(type, id, {}, raw, std::move(points)));
+    return *parts.back().second;
+  }
+  template <class T>
+  T& get(const std::string& id) {
+    for (auto& [name, c] : parts)
+      if (name == id) return dynamic_cast<T&>(*c);
+    throw std::runtime_error("no component " + id);
+  }
+  void connect(const std::string& from, const std::string& to) { conns.push_back({from, to}); }
+  void probe(const std::string& name, const std::string& comp, const std::string& out) {
+    for (auto& [id, c] : parts)
+      if (id == comp) {
+        ProbeSpec p;
+        p.name = name;
+        p.quantity = ProbeQuantity::Custom;
+        p.custom = c->output(out);
+        probes.push_back(p);
+        return;
+      }
+    throw std::runtime_error("no component " + comp);
+  }
+  dc::Component* find(const std::string& id) {
+    for (auto& [name, c] : parts)
+      if (name == id) return c.get();
+    return nullptr;
+  }
+  std::unique_ptr<CompiledModel> compile(bool audit = true) {
+    struct End {
+      dc::Component* comp = nullptr;
+      std::string port;
+      dc::PortRef ref;
+    };
+    const auto resolve = [&](const std::string& s) {
+      End e;
+      const auto dot = s.find('.');
+      if (dot != std::string::npos) e.comp = find(s.substr(0, dot));
+      if (e.comp) {
+        e.port = s.substr(dot + 1);
+        e.ref = e.comp->use_port(e.port);
+      } else {
+        e.ref.element = s;
+      }
+      return e;
+    };
+    std::vector<std::pair<End, End>> ends;
+    for (const auto& c : conns) ends.emplace_back(resolve(c.from), resolve(c.to));
+    for (auto& [a, b] : ends) {
+      if (a.comp && b.comp && a.ref.has_displacement)
+        if (auto d = a.comp->initial_displacement(a.port)) b.comp->set_peer_initial_displacement(b.port, *d);
+      if (a.comp && b.comp && b.ref.has_displacement)
+        if (auto d = b.comp->initial_displacement(b.port)) a.comp->set_peer_initial_displacement(a.port, *d);
+    }
+    for (auto& [id, c] : parts) c->build(graph);
+    for (auto& [a, b] : ends) graph.add_bond(a.ref.element, b.ref.element);
+    CompileOptions o;
+    o.energy_audit = audit;
+    return CompiledModel::compile(std::move(graph), probes, o);
+  }
+};
+
+// Classical RK4 with fixed step h; calls sample(t, x) at t = 0 and every `every` steps.
+template <class F>
+std::vector<double> run_rk4(OdeSystem& sys, double t_end, long steps, long every, F&& sample) {
+  const std::size_t n = sys.state_size();
+  std::vector<double> x(n), k1(n), k2(n), k3(n), k4(n), tmp(n);
+  sys.initial_state(x.data());
+  const double h = t_end / static_cast<double>(steps);
+  sample(0.0, x.data());
+  for (long s = 0; s < steps; ++s) {
+    const double t = static_cast<double>(s) * h;
+    sys.derivatives(t, x.data(), k1.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k2.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k3.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
+    sys.derivatives(t + h, tmp.data(), k4.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    if ((s + 1) % every == 0) sample(static_cast<double>(s + 1) * h, x.data());
+  }
+  return x;
+}
+
+[[maybe_unused]] std::vector<double> outputs_at(CompiledModel& m, double t, const double* x) {
+  std::vector<double> out(m.probe_count());
+  m.sample_outputs(t, x, out.data());
+  return out;
+}
+
+[[maybe_unused]] Element plain(const std::string& id, ElementKind kind, LawPtr law = nullptr, std::vector<double> x0 = {}) {
+  Element e;
+  e.id = id;
+  e.kind = kind;
+  e.law = std::move(law);
+  e.initial_state = std::move(x0);
+  return e;
+}
+
+[[maybe_unused]] bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+// -------------------------------------------------------------------------------------------------
+
+constexpr double pi = std::numbers::pi;
+const double kE = 210e9, kRho = 7850.0, kDo = 0.2032, kDi = 0.0714;
+const double kA = pi * (kDo * kDo - kDi * kDi) / 4.0, kI = pi * (std::pow(kDo, 4) - std::pow(kDi, 4)) / 64.0;
+const double kEI = kE * kI, kMu = kRho * kA;
+
+std::map<std::string, double> one_span(double L, double wob, int modes) {
+  return {{"section1_length", L}, {"section1_outer_diameter", kDo}, {"section1_inner_diameter", kDi},
+          {"wob", wob},           {"include_weight", 0.0},         {"modes", modes * 1.0},
+          {"elements_per_span", 40.0}};
+}
+
+std::vector<double> eigen_frequencies(CompiledModel& m) {
+  const std::size_t n = m.physical_state_count(), N = m.state_size();
+  std::vector<double> J(N * N);
+  EXPECT_TRUE(m.analytic_jacobian(0.0, std::vector<double>(N, 0.0).data(), J.data()));
+  Eigen::MatrixXd A(n, n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) A(r, c) = J[r * N + c];
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  std::vector<double> w;
+  for (Eigen::Index i = 0; i < ev.size(); ++i)
+    if (ev[i].imag() > 1e-9 * ev.cwiseAbs().maxCoeff()) w.push_back(ev[i].imag());
+  std::sort(w.begin(), w.end());
+  return w;
+}
+
+struct Registered {
+  Registered() { dc::register_multi_span_bha(); }
+} registered;
+
+TEST(MultiSpanBha, SingleSpanMatchesClosedFormInBothPlanes) {
+  const double L = 26.0, Pcr = pi * pi * kEI / (L * L);
+  for (double P : {0.0, 150e3}) {
+    Assembly a;
+    a.add("MultiSpanBha", "bha", one_span(L, P, 4), {{"mid", 10.4, {}}});
+    auto& bha = a.get<dc::MultiSpanBha>("bha");
+    for (std::size_t n = 1; n <= 4; ++n) {
+      const double w = std::pow(n * pi / L, 2) * std::sqrt(kEI / kMu) * std::sqrt(1 - P / (n * n * Pcr));
+      EXPECT_NEAR(bha.frequency(n), w / (2 * pi), 2e-5 * w) << "P " << P << " mode " << n;
+      EXPECT_NEAR(bha.shape(n, 10.4), std::sin(n * pi * 10.4 / L) * (n == 1 ? 1.0 : std::copysign(1.0, bha.shape(n, 10.4) * std::sin(n * pi * 10.4 / L))), 1e-4);
+    }
+    a.connect("bha.mid.x", "ground");  // (no connection needed for eigenvalues; use_port only)
+    a.conns.clear();
+    auto m = a.compile();
+    ASSERT_TRUE(m->is_linear());
+    const auto w = eigen_frequencies(*m);
+    ASSERT_EQ(w.size(), 8u);  // 4 modes x 2 planes
+    for (std::size_t n = 1; n <= 4; ++n) {
+      EXPECT_NEAR(w[2 * n - 2] / (2 * pi), bha.frequency(n), 1e-9 * bha.frequency(n));
+      EXPECT_NEAR(w[2 * n - 1] / (2 * pi), bha.frequency(n), 1e-9 * bha.frequency(n));
+    }
+  }
+}
+
+TEST(MultiSpanBha, ThreeSpansAgreeWithDirectFeAndPinStabilizers) {
+  // 8 in collars, 12-1/4 in hole; stabilizers at 1, 10 and 28 m; 36 m of collars; WOB 100 kN.
+  Assembly a;
+  std::map<std::string, double> p = {{"section1_length", 36.0},  {"section1_outer_diameter", kDo},
+                                     {"section1_inner_diameter", kDi}, {"stabilizer1_position", 1.0},
+                                     {"stabilizer2_position", 10.0}, {"stabilizer3_position", 28.0},
+                                     {"wob", 100e3},               {"mud_density", 1200.0},
+                                     {"modes", 6.0},               {"top_condition", 2.0}};
+  a.add("MultiSpanBha", "bha", p, {{"s1", 5.5, {}}, {"s2", 19.0, {}}, {"stab", 10.0, {}}});
+  auto& bha = a.get<dc::MultiSpanBha>("bha");
+  namespace fe = drillbond::components::fe;
+  fe::BeamModel model;
+  model.sections = {fe::tube_section(36.0, kE, kRho, kDo, kDi, 1200.0, 1.0)};
+  model.pinned_at = {1.0, 10.0, 28.0};
+  model.top = fe::EndCondition::Free;
+  model.elements_per_span = 20;
+  const fe::AxialForceProfile prof(100e3, kRho, 1200.0, model.sections);
+  model.axial_force = [prof](double s) { return prof.effective(s); };
+  const auto ref = fe::solve_beam(model, 6);
+  for (std::size_t n = 1; n <= 6; ++n) EXPECT_NEAR(bha.frequency(n), ref.frequency_hz(n - 1), 1e-12 * std::fabs(ref.frequency_hz(n - 1)));
+  EXPECT_EQ(bha.shape(1, 10.0), 0.0);
+  EXPECT_NEAR(bha.axial_force(0.0), -100e3, 1e-6);
+  EXPECT_NEAR(bha.axial_force(36.0), -100e3 + (kRho - 1200.0) * 9.80665 * kA * 36.0, 1e-6);
+  EXPECT_NEAR(bha.participation(), ref.participation_sum(6), 1e-12);
+  const auto notes = bha.notes();
+  ASSERT_FALSE(notes.empty());
+  EXPECT_TRUE(contains(notes[0], "f1 = ")) << notes[0];
+  for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
+  for (std::size_t n = 1; n <= 6; ++n)
+    std::printf("three-span f%zu = %.5f Hz, participation so far %.4f\n", n, bha.frequency(n), ref.participation_sum(n));
+  a.probe("part", "bha", "participation");
+  a.probe("f1", "bha", "frequency1");
+  auto m = a.compile();
+  std::vector<double> x(m->state_size(), 0.0), out(2);
+  m->sample_outputs(0, x.data(), out.data());
+  EXPECT_NEAR(out[0], bha.participation(), 1e-15);
+  EXPECT_NEAR(out[1], bha.frequency(1), 1e-15);
+}
+
+TEST(MultiSpanBha, LowParticipationWarnsAndBadInputFails) {
+  Assembly a;
+  a.add("MultiSpanBha", "bha", one_span(26.0, 0.0, 1));
+  const auto notes = a.get<dc::MultiSpanBha>("bha").notes();
+  bool warned = false;
+  for (const auto& n : notes) warned |= contains(n, "< 90 %");
+  EXPECT_TRUE(warned);  // one mode: 8/pi^2 = 81 %
+  EXPECT_NEAR(a.get<dc::MultiSpanBha>("bha").participation(), 8 / (pi * pi), 1e-4);
+  Assembly b;
+  auto p = one_span(26.0, 0.0, 2);
+  p["stabilizer1_position"] = 30.0;
+  EXPECT_TRUE(contains(error_of([&] { b.add("MultiSpanBha", "bha", p); }), "stabilizer1_position")) ;
+  p = one_span(26.0, 0.0, 2);
+  p["section3_length"] = 5.0;
+  p["section3_outer_diameter"] = 0.2;
+  EXPECT_TRUE(contains(error_of([&] { b.add("MultiSpanBha", "bha", p); }), "without gaps"));
+}
+
+TEST(MultiSpanBha, FreeVibrationAndOutputs) {
+  // Initial mode-1 amplitude 5 mm in x: displacement at a point follows phi_1(s) eta cos(w1 t); y stays 0.
+  Assembly a;
+  auto p = one_span(20.0, 0.0, 3);
+  p["initial_amplitude"] = 0.005;
+  a.add("MultiSpanBha", "bha", p, {{"q", 5.0, {}}});
+  auto& bha = a.get<dc::MultiSpanBha>("bha");
+  a.probe("x", "bha", "q.x.displacement");
+  a.probe("y", "bha", "q.y.displacement");
+  a.probe("r", "bha", "q.radial");
+  a.probe("vx", "bha", "q.x.velocity");
+  auto m = a.compile();
+  const double w1 = 2 * pi * bha.frequency(1), T = 2 * pi / w1;
+  double max_err = 0, max_y = 0;
+  run_rk4(*m, T, 4000, 10, [&](double t, const double* x) {
+    const auto o = outputs_at(*m, t, x);
+    const double exact = bha.shape(1, 5.0) * 0.005 * std::cos(w1 * t);
+    max_err = std::max(max_err, std::fabs(o[0] - exact));
+    max_y = std::max(max_y, std::fabs(o[1]));
+    EXPECT_NEAR(o[2], std::fabs(o[0]), 1e-15);
+  });
+  EXPECT_LT(max_err, 1e-9);
+  EXPECT_EQ(max_y, 0.0);
+  EXPECT_NEAR(bha.shape(1, 5.0), std::sin(pi / 4), 1e-4);
+}
+
+}  // namespace
+}  // namespace drillbond
