@@ -193,7 +193,7 @@ BeamModes solve_beam(const BeamModel& model, std::size_t modes) {
   };
   end(model.bit, 0);
   end(model.top, nn - 1);
-  std::vector<Eigen::Index> freed;
+  std::vector<Eigen::Index>& freed = out.freed_;
   for (std::size_t i = 0; i < nd; ++i)
     if (!fixed[i]) freed.push_back(static_cast<Eigen::Index>(i));
   const auto nf = static_cast<Eigen::Index>(freed.size());
@@ -230,6 +230,64 @@ BeamModes solve_beam(const BeamModel& model, std::size_t modes) {
     out.participation_.push_back(gamma * gamma / (m * out.total_mass_));
   }
   return out;
+}
+
+Eigen::MatrixXd BeamModes::torque_matrix(double T) const {
+  const auto nd = static_cast<Eigen::Index>(2 * nodes_.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nd, nd);
+  const double gp[3] = {0.5 - std::sqrt(0.15), 0.5, 0.5 + std::sqrt(0.15)};
+  const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e) {
+    const double l = nodes_[e + 1] - nodes_[e];
+    for (int q = 0; q < 3; ++q) {
+      double d1[4], d2[4];
+      hermite_at(l, gp[q], 1, d1);
+      hermite_at(l, gp[q], 2, d2);
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          A(static_cast<Eigen::Index>(2 * e) + i, static_cast<Eigen::Index>(2 * e) + j) -= T * gw[q] * l * d1[i] * d2[j];
+    }
+  }
+  return A;
+}
+
+Eigen::VectorXcd coupled_omega_squared(const BeamModes& beam, double T) {
+  const auto& fr = beam.free_dofs();
+  const auto nf = static_cast<Eigen::Index>(fr.size());
+  const Eigen::MatrixXd A = beam.torque_matrix(T);
+  Eigen::MatrixXd K(2 * nf, 2 * nf), M = Eigen::MatrixXd::Zero(nf, nf);
+  for (Eigen::Index i = 0; i < nf; ++i)
+    for (Eigen::Index j = 0; j < nf; ++j) {
+      const auto a = fr[static_cast<std::size_t>(i)], b = fr[static_cast<std::size_t>(j)];
+      const double k = beam.stiffness_matrix()(a, b);
+      K(i, j) = K(nf + i, nf + j) = k;
+      K(i, nf + j) = A(a, b);
+      K(nf + i, j) = -A(a, b);
+      M(i, j) = beam.mass_matrix()(a, b);
+    }
+  // L^-1 K L^-T with M = L L^T (per plane), then a general real eigen-solve.
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
+  const Eigen::MatrixXd Linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
+  Eigen::MatrixXd Li = Eigen::MatrixXd::Zero(2 * nf, 2 * nf);
+  Li.topLeftCorner(nf, nf) = Linv;
+  Li.bottomRightCorner(nf, nf) = Linv;
+  const Eigen::MatrixXd H = Li * K * Li.transpose();
+  Eigen::EigenSolver<Eigen::MatrixXd> es(H, false);
+  Eigen::VectorXcd ev = es.eigenvalues();
+  std::sort(ev.data(), ev.data() + ev.size(), [](const std::complex<double>& a, const std::complex<double>& b) {
+    return a.real() < b.real() || (a.real() == b.real() && a.imag() < b.imag());
+  });
+  return ev;
+}
+
+std::vector<double> coupled_frequencies_hz(const BeamModes& beam, double T) {
+  const Eigen::VectorXcd ev = coupled_omega_squared(beam, T);
+  std::vector<double> f;
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const double w2 = ev(i).real();
+    f.push_back((w2 >= 0 ? 1.0 : -1.0) * std::sqrt(std::fabs(w2)) / (2.0 * kPi));
+  }
+  return f;
 }
 
 AxialForceProfile::AxialForceProfile(double wob, double rho_s, double rho_m, std::vector<BeamSection> sections, double depth)

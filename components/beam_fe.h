@@ -10,6 +10,7 @@
 // pinned, fixed or free. The constrained dofs are eliminated and K phi = w^2 M phi is solved with
 // Eigen's GeneralizedSelfAdjointEigenSolver (M is positive definite; K may be indefinite past
 // buckling, giving w^2 < 0). See docs/components/MultiSpanBha.md.
+#include <complex>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -73,12 +74,22 @@ class BeamModes {
   Eigen::VectorXd vector(std::size_t k) const { return full_.col(static_cast<Eigen::Index>(k)); }
   const Eigen::MatrixXd& mass_matrix() const { return M_; }
   const Eigen::MatrixXd& stiffness_matrix() const { return K_; }
+  // Indices (into the 2 n_nodes nodal vector) of the dofs left free by the supports.
+  const std::vector<Eigen::Index>& free_dofs() const { return freed_; }
+  // Torque coupling matrix of one plane pair, unconstrained (2 n_nodes square), for a constant
+  // torque T: A_ij = -T int N_i' N_j'' ds (Hermite functions, 3-point Gauss: exact, the integrand is
+  // a cubic). It is the weak form of the term +T w_y''' in the x equation (test function w = 0 at
+  // the supports); the x-y stiffness is [[K, A], [-A, K]]. See docs/components/MultiSpanBha.md,
+  // "Torque". A = W + S: W = (A - A^T)/2 is the conservative (semi-tangential torque) part,
+  // S = (A + A^T)/2 = -T/2 [N_i' N_j']_0^L acts only on the two end slopes (non-conservative).
+  Eigen::MatrixXd torque_matrix(double torque) const;
 
  private:
   friend BeamModes solve_beam(const BeamModel&, std::size_t);
   std::size_t element_at(double s) const;
   void hermite(std::size_t e, double s, int derivative, double out[4]) const;
   std::vector<double> nodes_;
+  std::vector<Eigen::Index> freed_;
   Eigen::VectorXd omega2_;
   Eigen::MatrixXd full_;    // 2 n_nodes x modes
   Eigen::MatrixXd K_, M_;   // assembled, unconstrained
@@ -90,6 +101,14 @@ class BeamModes {
 // free dofs). Throws std::invalid_argument for an empty or inconsistent model (support outside the
 // beam, fewer than 1 element per span, a mechanism with no mass...).
 BeamModes solve_beam(const BeamModel& model, std::size_t modes = 0);
+
+// The full two-plane FE eigenproblem under a constant torque T (no modal truncation):
+//   [[K, A], [-A, K]] v = w^2 [[M, 0], [0, M]] v   over the free dofs of `beam` (A = torque_matrix).
+// The matrix is not symmetric (S part), so w^2 may be complex (flutter); returned sorted by real
+// part. Each value appears twice (the two whirl directions), to rounding.
+Eigen::VectorXcd coupled_omega_squared(const BeamModes& beam, double torque);
+// sign(Re w^2) sqrt(|Re w^2|) / 2 pi of the above [Hz].
+std::vector<double> coupled_frequencies_hz(const BeamModes& beam, double torque);
 
 // Axial force in a vertical BHA, s up from the bit, tension positive (formulas.md, "Drillstring
 // quantities"; Lubinski 1950; Sparks 1984 "The effective tension"):

@@ -11,7 +11,7 @@
 namespace drillbond {
 
 struct IntegratorSettings {
-  std::string method = "rk-merson";  // one of integrator_catalog()[i].name
+  std::string method = "dopri5";  // one of integrator_catalog()[i].name; why dopri5: docs/integrators.md
   double accuracy = 1e-6;            // relative and absolute tolerance, in (0, 1)
   double max_step = 0;               // 0 = no limit
   double initial_step = 0;           // 0 = backend chooses

@@ -30,7 +30,7 @@ struct Node {
 struct SimulationSettings {
   double t_end = 1.0;
   double dt_out = 0.01;
-  std::string integrator = "rk-merson";
+  std::string integrator = "dopri5";  // the fastest method validated on the study models (docs/integrators.md)
   double accuracy = 1e-6;
   double max_step = 0.0;  // 0: no limit
   bool localize_events = true;

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
+#include <complex>
 #include <numbers>
+#include <vector>
 
 #include "components/beam_fe.h"
 
@@ -155,4 +158,80 @@ TEST(BeamFe, AxialForceProfileHandValues) {
   const double wb2 = 6650.0 * 9.80665 * top.area;
   EXPECT_NEAR(q.effective(30.0), -100e3 + 20 * wb + 10 * wb2, 1e-6);
   EXPECT_NEAR(q.neutral_point(), 20 + (100e3 - 20 * wb) / wb2, 1e-9);
+}
+
+// ---- Torque coupling of the two planes --------------------------------------------------------
+// Independent check: Galerkin with the sine modes s_n = sin(n pi s / L) of a pinned-pinned span in
+// both planes, applied to the strong form
+//   mu w_x,tt + EI w_x'''' - (N w_x')' + T w_y''' = 0,   mu w_y,tt + EI w_y'''' - (N w_y')' - T w_x''' = 0
+// (sines satisfy w = w'' = 0 at both ends, the moment-free pinned ends of the FE's weak form). The
+// integrals int s_m s_n''' etc. by composite Gauss quadrature, not closed forms; 2N x 2N real
+// eigenproblem. Greenhill (Timoshenko & Gere, Theory of Elastic Stability, sec. 2.9 / Ziegler): for
+// w = w'' = 0 at both ends the static solution w = a + b s + c s^2 + d exp(i T s / EI) exists iff
+// T L / EI = 2 pi: T_cr = 2 pi EI / L.
+namespace {
+std::vector<std::complex<double>> galerkin_torque(double L, double EI, double mu, double N0, double T, int n_modes) {
+  const int nq = 400;  // intervals x 3 Gauss points: integrands are trig polynomials of degree <= 2 N
+  const double gp[3] = {0.5 - std::sqrt(0.15), 0.5, 0.5 + std::sqrt(0.15)};
+  const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n_modes, n_modes), K = M, G = M;
+  for (int q = 0; q < nq; ++q)
+    for (int g = 0; g < 3; ++g) {
+      const double h = L / nq, s = (q + gp[g]) * h, w = gw[g] * h;
+      for (int m = 0; m < n_modes; ++m)
+        for (int n = 0; n < n_modes; ++n) {
+          const double km = (m + 1) * pi / L, kn = (n + 1) * pi / L;
+          const double sm = std::sin(km * s), sn = std::sin(kn * s);
+          const double sn4 = kn * kn * kn * kn * sn, sn2 = -kn * kn * sn, sn3 = -kn * kn * kn * std::cos(kn * s);
+          M(m, n) += w * mu * sm * sn;
+          K(m, n) += w * sm * (EI * sn4 - N0 * sn2);  // constant N: (N w')' = N w''
+          G(m, n) += w * sm * T * sn3;
+        }
+    }
+  const int n2 = 2 * n_modes;
+  Eigen::MatrixXd Kf(n2, n2), Mf = Eigen::MatrixXd::Zero(n2, n2);
+  Kf << K, G, -G, K;
+  Mf.topLeftCorner(n_modes, n_modes) = M;
+  Mf.bottomRightCorner(n_modes, n_modes) = M;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(Mf.inverse() * Kf, false);
+  std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + n2);
+  std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return a.real() < b.real(); });
+  return ev;
+}
+double signed_hz(double w2) { return (w2 >= 0 ? 1 : -1) * std::sqrt(std::fabs(w2)) / (2 * pi); }
+}  // namespace
+
+TEST(BeamFeTorque, MatrixSplitsIntoConservativeAndEndParts) {
+  const auto modes = fe::solve_beam(span(20.0, 10), 4);
+  const double T = 1e5;
+  const Eigen::MatrixXd A = modes.torque_matrix(T);
+  const Eigen::MatrixXd S = 0.5 * (A + A.transpose());
+  // S = -T/2 [N_i' N_j']_0^L: only the two end slopes (dofs 1 and 2 nn - 1), +T/2 at s = 0, -T/2 at s = L.
+  const auto last = A.rows() - 1;
+  EXPECT_NEAR(S(1, 1), 0.5 * T, 1e-9 * T);
+  EXPECT_NEAR(S(last, last), -0.5 * T, 1e-9 * T);
+  Eigen::MatrixXd rest = S;
+  rest(1, 1) = rest(last, last) = 0;
+  EXPECT_LT(rest.cwiseAbs().maxCoeff(), 1e-9 * T);
+}
+
+TEST(BeamFeTorque, MatchesSineGalerkinAndGreenhill) {
+  const double L = 20.0, Tcr = 2 * pi * kEI / L;
+  auto model = span(L, 40);
+  const double N0 = -50e3;
+  for (double N : {0.0, N0}) {
+    if (N != 0.0) model.axial_force = [N](double) { return N; };
+    const auto modes = fe::solve_beam(model, 0);
+    for (double frac : {0.0, 0.3, 0.6, 0.9}) {
+      const double T = frac * Tcr;
+      const auto fe_w2 = fe::coupled_omega_squared(modes, T);
+      const auto gal = galerkin_torque(L, kEI, kMu, N, T, 16);
+      for (int k = 0; k < 6; ++k) {  // 3 frequencies, each twice (the two whirl directions)
+        const double a = signed_hz(fe_w2(k).real()), b = signed_hz(gal[static_cast<std::size_t>(k)].real());
+        std::printf("N %g T/Tcr %.1f k %d  FE %.6f Hz (Im w2 %.2e)  Galerkin %.6f Hz (Im %.2e)\n", N, frac, k, a,
+                    fe_w2(k).imag(), b, gal[static_cast<std::size_t>(k)].imag());
+        EXPECT_NEAR(a, b, 1e-3 * std::fabs(b) + 1e-6) << "N " << N << " T/Tcr " << frac << " k " << k;
+      }
+    }
+  }
 }

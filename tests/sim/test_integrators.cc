@@ -406,7 +406,7 @@ TEST(Integrator, CatalogNamesAreUniqueAndDefaultIsInIt) {
     has_default |= cat[i].name == IntegratorSettings{}.method;
   }
   EXPECT_TRUE(has_default);
-  EXPECT_EQ(IntegratorSettings{}.method, "rk-merson");
+  EXPECT_EQ(IntegratorSettings{}.method, "dopri5");  // the validated fastest (docs/integrators.md)
 }
 
 TEST(Integrator, MaxStepIsHonoured) {
