@@ -23,6 +23,12 @@ std::string label(const RunReport& run, const std::string& name) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
 
+plot::Series::Style style_of(const xml::PlotSpec& p) {
+  if (p.style == "points") return plot::Series::Style::Points;
+  if (p.style == "linepoints") return plot::Series::Style::LinePoints;
+  return plot::Series::Style::Line;
+}
+
 plot::Figure figure_for(const xml::PlotSpec& p, const RunReport& first) {
   plot::Figure f;
   f.title = p.title.empty() ? p.name : p.title;
@@ -47,6 +53,7 @@ std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunRe
     for (const auto& y : p.y) {
       plot::Series s;
       s.label = y;
+      s.style = style_of(p);
       s.x = column(run, p.x, p);
       s.y = column(run, y, p);
       f.series.push_back(std::move(s));
@@ -69,6 +76,7 @@ std::vector<std::string> write_overlay_plots(const xml::ModelSpec& spec, const s
       for (const auto& y : p.y) {
         plot::Series s;
         s.label = p.y.size() == 1 ? run.case_name : run.case_name + ": " + y;
+        s.style = style_of(p);
         s.x = column(run, p.x, p);
         s.y = column(run, y, p);
         f.series.push_back(std::move(s));

@@ -30,6 +30,86 @@ class ConstantOutput final : public OutputFunction {
   double v_;
 };
 
+// Symmetric linear C-field: e = K q, stored energy q^T K q / 2.
+class MatrixFieldLaw final : public Law {
+ public:
+  explicit MatrixFieldLaw(Eigen::MatrixXd K)
+      : Law(static_cast<std::size_t>(K.rows()), static_cast<std::size_t>(K.rows())), K_(std::move(K)) {}
+  void evaluate(const double* in, double* out, const LawContext&) const override {
+    const Eigen::Index n = K_.rows();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double s = 0;
+      for (Eigen::Index j = 0; j < n; ++j) s += K_(i, j) * in[j];
+      out[i] = s;
+    }
+  }
+  double stored_energy(const double* in, const LawContext&) const override {
+    const Eigen::Map<const Eigen::VectorXd> q(in, K_.rows());
+    return 0.5 * q.dot(K_ * q);
+  }
+  std::string describe(const std::vector<std::string>& names) const override {
+    return "K q (symmetric " + std::to_string(K_.rows()) + "x" + std::to_string(K_.rows()) +
+           " modal stiffness incl. the conservative torque coupling; q = " + (names.empty() ? "" : names.front()) + "..)";
+  }
+
+ private:
+  Eigen::MatrixXd K_;
+};
+
+// State-modulated effort source: e = sum_j c_j x[state_j] (the non-conservative end part of the torque
+// load; its power is counted as supplied work in the energy audit).
+class StateLinearSourceLaw final : public Law {
+ public:
+  StateLinearSourceLaw(std::vector<std::string> states, std::vector<double> coefs)
+      : Law(0, 1), names_(std::move(states)), coefs_(std::move(coefs)) {}
+  void bind(const StateResolver& r) override {
+    index_.clear();
+    for (const auto& n : names_) {
+      const auto i = r.find_state(n);
+      if (!i) throw std::invalid_argument("torque source cannot find state '" + n + "'");
+      index_.push_back(*i);
+    }
+  }
+  bool depends_on_state() const override { return true; }
+  void evaluate(const double*, double* out, const LawContext& ctx) const override {
+    double s = 0;
+    for (std::size_t k = 0; k < index_.size(); ++k) s += coefs_[k] * ctx.x[index_[k]];
+    out[0] = s;
+  }
+  std::string describe(const std::vector<std::string>&) const override {
+    std::string d;
+    for (std::size_t k = 0; k < names_.size(); ++k) d += (k ? " + " : "") + num(coefs_[k]) + "*" + names_[k];
+    return d.empty() ? "0" : d;
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<double> coefs_;
+  std::vector<std::size_t> index_;
+};
+
+// value = fn(t, states), states given as (element, port): works for one-port C's and field ports.
+class PortStateOutput final : public OutputFunction {
+ public:
+  PortStateOutput(std::vector<std::pair<std::string, std::size_t>> refs, StateFunctionOutput::Fn fn)
+      : refs_(std::move(refs)), fn_(std::move(fn)) {}
+  void bind(const ModelLayout& l) override {
+    index_.clear();
+    for (const auto& [e, p] : refs_) index_.push_back(l.state_index(e, p));
+    buf_.assign(index_.size(), 0.0);
+  }
+  double value(const RunView& r) const override {
+    for (std::size_t k = 0; k < index_.size(); ++k) buf_[k] = r.x[index_[k]];
+    return fn_(r.t, buf_);
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::size_t>> refs_;
+  StateFunctionOutput::Fn fn_;
+  std::vector<std::size_t> index_;
+  mutable std::vector<double> buf_;
+};
+
 std::optional<std::size_t> numbered(const std::string& s, const std::string& prefix) {
   if (s.size() <= prefix.size() || s.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
   std::size_t n = 0;
@@ -88,8 +168,7 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
     stabilizers_.push_back(s);
   }
   std::sort(stabilizers_.begin(), stabilizers_.end());
-  if (a.get("torque") != 0.0)
-    fail("torque = " + num(a.get("torque")) + " N*m: the torque coupling of the two planes is not implemented yet; use 0");
+  torque_ = a.get("torque");
   n_modes_ = static_cast<std::size_t>(a.get("modes"));
   planes_ = static_cast<std::size_t>(a.get("planes"));
   initial_mode_ = static_cast<std::size_t>(a.get("initial_mode"));
@@ -124,6 +203,20 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
     m_.push_back(m);
     k_.push_back(m * w2);
     c_.push_back(2.0 * zeta * m * std::sqrt(std::fabs(w2)));
+  }
+  if (torque_ != 0.0 && planes_ == 2) {
+    // Modal torque coupling A_m = Phi^T A Phi (x-y block; y-x block is -A_m), split into the
+    // conservative antisymmetric part W and the end-slope part S (docs: "Torque").
+    const Eigen::MatrixXd A = beam_.torque_matrix(torque_);
+    Eigen::MatrixXd Phi(A.rows(), static_cast<Eigen::Index>(n_modes_));
+    for (std::size_t n = 0; n < n_modes_; ++n) Phi.col(static_cast<Eigen::Index>(n)) = beam_.vector(n);
+    const Eigen::MatrixXd Am = Phi.transpose() * A * Phi;
+    torque_w_ = 0.5 * (Am - Am.transpose());
+    torque_s_ = 0.5 * (Am + Am.transpose());
+    double scale = 0;
+    for (double k : k_) scale = std::max(scale, std::fabs(k));
+    if (torque_s_.cwiseAbs().maxCoeff() < 1e-14 * scale) torque_s_.setZero();
+    coupled_ = true;
   }
   for (const auto& p : a.points) {
     const SourceLocation& loc = p.where.known() ? p.where : where();
@@ -185,14 +278,46 @@ void MultiSpanBha::build(BondGraph& g) {
       element(mode_junction(pl, n), ElementKind::One);
       const double p0 = (pl == 1 && n == initial_mode_) ? m * eta_dot0_y_ : 0.0;
       element(mass_element(pl, n), ElementKind::I, std::make_shared<LinearLaw>(1.0 / m, true), {p0});
-      element(stiffness_element(pl, n), ElementKind::C, std::make_shared<LinearLaw>(k), {q0});
       g.add_bond(mode_junction(pl, n), mass_element(pl, n), where());
-      g.add_bond(mode_junction(pl, n), stiffness_element(pl, n), where());
+      if (!coupled_) {
+        element(stiffness_element(pl, n), ElementKind::C, std::make_shared<LinearLaw>(k), std::vector<double>{q0});
+        g.add_bond(mode_junction(pl, n), stiffness_element(pl, n), where());
+      }
       if (c > 0) {
         element(damping_element(pl, n), ElementKind::R, std::make_shared<LinearLaw>(c));
         g.add_bond(mode_junction(pl, n), damping_element(pl, n), where());
       }
     }
+  if (coupled_) {
+    const auto N = static_cast<Eigen::Index>(n_modes_);
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(2 * N, 2 * N);
+    std::vector<double> q0(2 * n_modes_, 0.0);
+    for (Eigen::Index n = 0; n < N; ++n) K(n, n) = K(N + n, N + n) = k_[static_cast<std::size_t>(n)];
+    K.topRightCorner(N, N) = torque_w_;
+    K.bottomLeftCorner(N, N) = -torque_w_;
+    if (initial_mode_ <= n_modes_) q0[initial_mode_ - 1] = eta0_;
+    element(field_element(), ElementKind::CField, std::make_shared<MatrixFieldLaw>(K), q0);
+    for (std::size_t pl = 0; pl < 2; ++pl)
+      for (std::size_t n = 1; n <= n_modes_; ++n) g.add_bond(mode_junction(pl, n), field_element(), where());
+    if (torque_s_.size() > 0 && torque_s_.cwiseAbs().maxCoeff() > 0) {
+      // Restoring force S eta_y on x modes, -S eta_x on y modes: the source supplies minus that.
+      for (std::size_t pl = 0; pl < 2; ++pl)
+        for (std::size_t m = 1; m <= n_modes_; ++m) {
+          std::vector<std::string> st;
+          std::vector<double> co;
+          for (std::size_t n = 1; n <= n_modes_; ++n) {
+            const double sv = torque_s_(static_cast<Eigen::Index>(m - 1), static_cast<Eigen::Index>(n - 1));
+            if (sv == 0.0) continue;
+            st.push_back(field_element() + ".state" + std::to_string((pl == 0 ? n_modes_ : 0) + n));
+            co.push_back(pl == 0 ? -sv : sv);
+          }
+          if (st.empty()) continue;
+          const std::string se = torque_source(pl, m);
+          element(se, ElementKind::Se, std::make_shared<StateLinearSourceLaw>(st, co));
+          g.add_bond(se, mode_junction(pl, m), where());
+        }
+    }
+  }
   for (const auto& p : points_)
     for (std::size_t pl = 0; pl < planes_; ++pl) {
       if (!p.used[pl]) continue;
@@ -224,15 +349,19 @@ std::shared_ptr<OutputFunction> MultiSpanBha::output(const std::string& name) co
   if (first != std::string::npos) {
     const std::string head = name.substr(0, first), rest = name.substr(first + 1);
     if (const Point* p = find_point(head)) {
-      const auto lin = [&](std::size_t pl, bool velocity) {
-        std::vector<std::string> elems;
+      const auto lin = [&](std::size_t pl, bool velocity) -> std::shared_ptr<OutputFunction> {
+        std::vector<std::pair<std::string, std::size_t>> refs;
         std::vector<double> coefs;
         for (std::size_t n = 1; n <= n_modes_; ++n) {
           const double phi = shape(n, p->x);
-          elems.push_back(velocity ? mass_element(pl, n) : stiffness_element(pl, n));
+          refs.push_back(velocity ? std::pair<std::string, std::size_t>{mass_element(pl, n), 0} : displacement_state(pl, n));
           coefs.push_back(velocity ? phi / m_[n - 1] : phi);
         }
-        return std::make_shared<LinearStateOutput>(elems, coefs);
+        return std::make_shared<PortStateOutput>(refs, [coefs](double, const std::vector<double>& x) {
+          double v = 0;
+          for (std::size_t k = 0; k < coefs.size(); ++k) v += coefs[k] * x[k];
+          return v;
+        });
       };
       for (std::size_t pl = 0; pl < planes_; ++pl) {
         const std::string axis = pl ? "y" : "x";
@@ -242,15 +371,15 @@ std::shared_ptr<OutputFunction> MultiSpanBha::output(const std::string& name) co
       if (planes_ == 1 && rest == "displacement") return lin(0, false);
       if (planes_ == 1 && rest == "velocity") return lin(0, true);
       if (rest == "radial") {
-        std::vector<std::string> elems;
+        std::vector<std::pair<std::string, std::size_t>> elems;
         std::vector<double> phi;
         for (std::size_t pl = 0; pl < planes_; ++pl)
           for (std::size_t n = 1; n <= n_modes_; ++n) {
-            elems.push_back(stiffness_element(pl, n));
+            elems.push_back(displacement_state(pl, n));
             phi.push_back(shape(n, p->x));
           }
         const std::size_t N = n_modes_, P = planes_;
-        return std::make_shared<StateFunctionOutput>(elems, [N, P, phi](double, const std::vector<double>& s) {
+        return std::make_shared<PortStateOutput>(elems, [N, P, phi](double, const std::vector<double>& s) {
           double x = 0, y = 0;
           for (std::size_t n = 0; n < N; ++n) x += phi[n] * s[n];
           if (P == 2)
@@ -262,7 +391,8 @@ std::shared_ptr<OutputFunction> MultiSpanBha::output(const std::string& name) co
     if (const auto n = numbered(head, "mode"); n && *n <= n_modes_)
       for (std::size_t pl = 0; pl < planes_; ++pl)
         if (rest == std::string(pl ? "y" : "x") + ".displacement")
-          return std::make_shared<LinearStateOutput>(std::vector{stiffness_element(pl, *n)}, std::vector{1.0});
+          return std::make_shared<PortStateOutput>(std::vector{displacement_state(pl, *n)},
+                                                   [](double, const std::vector<double>& x) { return x[0]; });
   }
   if (const auto n = numbered(name, "frequency"); n && *n <= n_modes_) return std::make_shared<ConstantOutput>(frequency(*n));
   if (name == "participation") return std::make_shared<ConstantOutput>(participation());
@@ -345,7 +475,7 @@ void register_multi_span_bha() {
       {"elements_per_span", "1", "beam elements between consecutive supports", 20.0, 1, 2000, false, true},
       {"modes", "1", "lateral modes kept per plane", 6.0, 1, 200, false, true},
       {"damping_ratio", "1", "modal damping ratio: c_n = 2 zeta m_n |w_n|", 0.0, 0, 10},
-      {"torque", "N*m", "drive torque coupling the planes (not implemented yet: must be 0)", 0.0},
+      {"torque", "N*m", "constant drive torque T coupling the planes (planes = 2): + T w_y''' in the x equation, - T w_x''' in y; see docs, 'Torque'", 0.0},
       {"planes", "1", "1 (x only) or 2 (x and y, identical stiffness)", 2.0, 1, 2, false, true},
       {"initial_amplitude", "m", "initial modal displacement of mode initial_mode in plane x", 0.0},
       {"initial_velocity_y", "m/s", "initial modal velocity of mode initial_mode in plane y (starts a whirl orbit)", 0.0},

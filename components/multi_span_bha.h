@@ -6,6 +6,7 @@
 // See docs/components/MultiSpanBha.md.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "components/beam_fe.h"
@@ -42,6 +43,20 @@ class MultiSpanBha final : public Component {
   std::string mass_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".mass"; }
   std::string stiffness_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".stiffness"; }
   std::string damping_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".damping"; }
+  // With torque != 0 (planes = 2) the 2 x modes one-port C's are replaced by one C-field over all
+  // modal displacements (ports x1..xN, y1..yN) and the end-slope torque part by Se sources.
+  bool torque_coupled() const { return coupled_; }
+  std::string field_element() const { return id() + ".modes.stiffness"; }
+  std::string torque_source(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".torque"; }
+  // The state holding modal displacement eta_n of a plane: (element, port).
+  std::pair<std::string, std::size_t> displacement_state(std::size_t plane, std::size_t n) const {
+    if (coupled_) return {field_element(), plane * n_modes_ + n - 1};
+    return {stiffness_element(plane, n), 0};
+  }
+  double torque() const { return torque_; }
+  // Modal torque coupling: conservative W (antisymmetric) and end-slope S (symmetric), x-y block.
+  const Eigen::MatrixXd& torque_conservative() const { return torque_w_; }
+  const Eigen::MatrixXd& torque_end() const { return torque_s_; }
 
  private:
   struct Point {
@@ -59,6 +74,9 @@ class MultiSpanBha final : public Component {
   std::size_t initial_mode_ = 1;
   double eta0_ = 0, eta_dot0_y_ = 0;
   bool include_weight_ = true;
+  double torque_ = 0;
+  bool coupled_ = false;
+  Eigen::MatrixXd torque_w_, torque_s_;
   std::vector<double> m_, k_, c_;
 };
 

@@ -12,13 +12,13 @@ endif()
 
 set(DRILLBOND_FUZZ_SRC ${CMAKE_CURRENT_LIST_DIR})
 set(DRILLBOND_FUZZ_BIN ${CMAKE_BINARY_DIR}/fuzz)
-set(DRILLBOND_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+set(DRILLBOND_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -gline-tables-only)
 foreach(lib drillbond_graph drillbond_components drillbond_xml)
   target_compile_options(${lib} PRIVATE ${DRILLBOND_FUZZ_FLAGS})
 endforeach()
 
 add_executable(drillbond_model_fuzzer ${DRILLBOND_FUZZ_SRC}/model_fuzzer.cc)
-target_compile_options(drillbond_model_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -g)
+target_compile_options(drillbond_model_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -gline-tables-only)
 target_link_options(drillbond_model_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(drillbond_model_fuzzer PRIVATE drillbond_xml)
 

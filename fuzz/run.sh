@@ -8,11 +8,18 @@ build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS]}
 seconds=${2:-60}
 src=$(cd "$(dirname "$0")/.." && pwd)
 if [ ! -f "$build/CMakeCache.txt" ]; then
+  # -O1 -gline-tables-only (the OSS-Fuzz default): symbolised stacks, and a much faster build than
+  # -O2 -g (components/beam_fe.cc, Eigen's eigen-solver under ASan/UBSan, is the critical path).
   CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S "$src" -B "$build" -DDRILLBOND_FUZZ=ON \
     -DDRILLBOND_BUILD_TESTS=OFF -DDRILLBOND_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
     -DCMAKE_PROJECT_INCLUDE="$src/fuzz/standalone.cmake"
 fi
+# Only the fuzzer and what it links (graph, components, xml: ~26 files); no sim/app/plot.
+start=$(date +%s)
 cmake --build "$build" --target drillbond_model_fuzzer -j"$(nproc 2>/dev/null || echo 2)"
+echo "fuzz build: $(( $(date +%s) - start )) s"
 fuzzer=$(find "$build" -type f -name drillbond_model_fuzzer -perm -u+x | head -n 1)
 [ -n "$fuzzer" ] || { echo "drillbond_model_fuzzer not built in $build" >&2; exit 2; }
 seed="$build/fuzz/corpus-seed"

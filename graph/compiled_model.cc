@@ -83,11 +83,107 @@ void CompiledModel::run(double t, const double* x) {
   }
 }
 
+namespace {
+
+[[gnu::always_inline]] inline void run_nonlinear(const CompiledModel::Op& op, double* v, const LawContext& ctx,
+                                                 const std::uint32_t* args, const double* coefs, double* lin,
+                                                 double* lout) {
+  using OpKind = CompiledModel::OpKind;
+  switch (op.kind) {
+    case OpKind::Source: {
+      double out;
+      op.law->evaluate(nullptr, &out, ctx);
+      v[op.out] = op.coef * out;
+      break;
+    }
+    case OpKind::Law1: {
+      const double in = op.in_sign * v[op.in];
+      double out;
+      op.law->evaluate(&in, &out, ctx);
+      v[op.out] = op.coef * out;
+      break;
+    }
+    case OpKind::LawN: {
+      const std::uint32_t n = op.arg_count;
+      for (std::uint32_t k = 0; k < n; ++k) lin[k] = coefs[op.arg_begin + k] * v[args[op.arg_begin + k]];
+      op.law->evaluate(lin, lout, ctx);
+      for (std::uint32_t k = 0; k < n; ++k) v[args[op.arg_begin + n + k]] = coefs[op.arg_begin + n + k] * lout[k];
+      break;
+    }
+    case OpKind::ModScale: {
+      double r;
+      op.law->evaluate(nullptr, &r, ctx);
+      v[op.out] = r * v[op.in];
+      break;
+    }
+    case OpKind::ModDivide: {
+      double r;
+      op.law->evaluate(nullptr, &r, ctx);
+      v[op.out] = v[op.in] / r;
+      break;
+    }
+    default: break;  // linear ops are folded into the rows
+  }
+}
+
+[[gnu::always_inline]] inline double row_value(const CompiledModel::LowRow& r, const std::uint32_t* idx,
+                                              const double* coef, const double* x, const double* v) {
+  double s = 0.0;
+  for (std::uint32_t k = r.begin; k < r.mid; ++k) s += coef[k] * x[idx[k]];
+  for (std::uint32_t k = r.mid; k < r.end; ++k) s += coef[k] * v[idx[k]];
+  return s;
+}
+
+template <int W>
+void fixed_rows(const std::uint32_t* target, std::size_t n, const std::uint32_t* idx, const double* coef,
+                const double* x, double* xdot) {
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::uint32_t* i = idx + r * W;
+    const double* c = coef + r * W;
+    double s = c[0] * x[i[0]];
+    for (int j = 1; j < W; ++j) s += c[j] * x[i[j]];
+    xdot[target[r]] = s;
+  }
+}
+
+}  // namespace
+
+void CompiledModel::run_lowered(double t, const double* x, double* xdot) {
+  double* v = vars_.data();
+  const LawContext ctx{t, x};
+  const std::uint32_t* idx = low_idx_.data();
+  const double* coef = low_coef_.data();
+  const LowRow* rows = low_rows_.data();
+  std::uint32_t r = 0;
+  for (const LowStep& st : low_steps_) {
+    for (; r < st.row_end; ++r) v[rows[r].target] = row_value(rows[r], idx, coef, x, v);
+    if (st.op != kNoOp)
+      run_nonlinear(ops_[st.op], v, ctx, arg_slots_.data(), arg_coefs_.data(), law_in_.data(), law_out_.data());
+  }
+  if (!xdot) return;
+  {
+    const auto& f = xd_fixed_[0];
+    fixed_rows<1>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
+  }
+  {
+    const auto& f = xd_fixed_[1];
+    fixed_rows<2>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
+  }
+  {
+    const auto& f = xd_fixed_[2];
+    fixed_rows<3>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
+  }
+  {
+    const auto& f = xd_fixed_[3];
+    fixed_rows<4>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
+  }
+  for (const LowRow& row : xd_rows_) xdot[row.target] = row_value(row, idx, coef, x, v);
+}
+
 void CompiledModel::derivatives(double t, const double* x, double* xdot) {
-  run(t, x);
-  const double* v = vars_.data();
-  for (std::size_t i = 0; i < n_states_; ++i) xdot[i] = deriv_sign_[i] * v[deriv_slot_[i]];
+  run_lowered(t, x, xdot);
   if (audit_) {
+    const double* v = vars_.data();
     double supplied = 0.0, dissipated = 0.0;
     for (const auto& p : supplied_terms_) supplied += p.sign * v[p.e] * v[p.f];
     for (const auto& p : dissipated_terms_) dissipated += p.sign * v[p.e] * v[p.f];
@@ -97,7 +193,7 @@ void CompiledModel::derivatives(double t, const double* x, double* xdot) {
 }
 
 void CompiledModel::event_functions(double t, const double* x, double* g) {
-  run(t, x);
+  run_lowered(t, x, nullptr);
   const double* v = vars_.data();
   const LawContext ctx{t, x};
   std::size_t k = 0;

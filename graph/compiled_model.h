@@ -137,12 +137,18 @@ class CompiledModel final : public OdeSystem {
     std::uint32_t arg_count2 = 0;  // LinearBlock: #ins
     std::uint32_t element = 0;   // the element this op belongs to (printouts, diagnostics)
   };
+  // A row of the lowered program (see below):
+  // out = sum_{k in [begin, mid)} coef[k] * x[idx[k]] + sum_{k in [mid, end)} coef[k] * vars[idx[k]].
+  struct LowRow { std::uint32_t target, begin, mid, end; };
 
  private:
   friend class ModelLayout;
   friend class ModelCompiler;
   CompiledModel() = default;
   void run(double t, const double* x);
+  // The lowered program (derivatives(), event_functions()): only what x' and the event laws need.
+  // Fills the inputs of every nonlinear op (and the audit slots) in vars_, and x' if xdot is given.
+  void run_lowered(double t, const double* x, double* xdot);
 
   BondGraph graph_;
   CausalAssignment causality_;
@@ -182,6 +188,23 @@ class CompiledModel final : public OdeSystem {
   struct ProbeSlot { std::uint32_t a = 0, b = 0; double sign = 1.0; };
   std::vector<ProbeSlot> probe_slots_;
   std::vector<double> jac_x_, jac_f0_, jac_f1_;
+
+  // ---- lowered run-time program (built by ModelCompiler::lower(); ops_ stays for printouts) ----
+  // Every linear op (Sum, Scale, linear laws, TF/GY, LinearBlock) is folded away at compile time: a
+  // slot is a sparse linear combination of bases (states, outputs of nonlinear ops: sources, laws,
+  // modulated ratios). Only slots a nonlinear op reads (and the audit terms) are materialised, each
+  // by one row; x' is a sparse matrix-vector product over x and those bases.
+  // Step: compute low_rows_[previous row_end, row_end), then run ops_[op] (a nonlinear op) if op != kNoOp.
+  struct LowStep { std::uint32_t row_end, op; };
+  static constexpr std::uint32_t kNoOp = 0xffffffffu;
+  std::vector<LowRow> low_rows_;     // rows into vars_
+  std::vector<LowStep> low_steps_;
+  std::vector<std::uint32_t> low_idx_;
+  std::vector<double> low_coef_;
+  // x' rows of width W = 1..4 reading only x, as fixed-width arrays (row r: idx/coef[r*W .. r*W+W)).
+  struct FixedRows { std::vector<std::uint32_t> target, idx; std::vector<double> coef; };
+  FixedRows xd_fixed_[4];
+  std::vector<LowRow> xd_rows_;      // the other x' rows (wide, or reading nonlinear outputs)
 };
 
 }  // namespace drillbond

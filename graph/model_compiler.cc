@@ -59,6 +59,7 @@ class ModelCompiler {
     order_ops();
     make_derivatives_and_audit();
     bind();
+    lower();
   }
 
  private:
@@ -535,6 +536,178 @@ class ModelCompiler {
     for (std::size_t k = 0; k < m_.ops_.size(); ++k)
       if (m_.ops_[k].kind == OpKind::LinearBlock) m_.op_notes_[k] = block_notes_[block++];
   }
+
+
+  // ---- lowering: the run-time program of derivatives() ----------------------------------------
+  // Symbolic forward substitution over the ordered ops: each linearly computed slot gets its
+  // expression in bases (states: slot < n_states, read from x; nonlinear op outputs and materialised
+  // slots: read from vars_). Nonlinear ops read materialised slots; x' is a sparse product.
+  using Expr = std::vector<std::pair<std::uint32_t, double>>;
+  enum : std::uint8_t { kUnset = 0, kBase = 1, kLinear = 2 };
+
+  void lower() {
+    const std::size_t ns = m_.n_states_, nslots = m_.slot_names_.size();
+    const auto& ops = m_.ops_;
+    state_.assign(nslots, kUnset);
+    for (std::size_t s = 0; s < ns; ++s) state_[s] = kBase;
+    expr_.assign(nslots, {});
+    mat_.assign(nslots, 0);
+    emitted_.assign(nslots, 0);
+    acc_.assign(nslots, 0.0);
+    in_acc_.assign(nslots, 0);
+    // Linear readers per slot (materialise a big expression read more than once, against fill-in).
+    std::vector<std::uint32_t> readers(nslots, 0);
+    for (const auto& op : ops) {
+      if (op.kind == OpKind::Sum)
+        for (std::uint32_t k = 0; k < op.arg_count; ++k) ++readers[m_.arg_slots_[op.arg_begin + k]];
+      else if (op.kind == OpKind::Scale) ++readers[op.in];
+      else if (op.kind == OpKind::LinearBlock)
+        for (std::uint32_t c = 0; c < op.arg_count2; ++c) ++readers[m_.arg_slots_[op.arg_begin + op.arg_count + c]];
+    }
+    auto use = [&](std::uint32_t s) {  // a linear op reads s
+      if (state_[s] == kLinear && expr_[s].size() > kMaxShared && readers[s] > 1) make_materialised(s);
+    };
+    for (std::uint32_t k = 0; k < ops.size(); ++k) {
+      const Op& op = ops[k];
+      switch (op.kind) {
+        case OpKind::Sum:
+          for (std::uint32_t j = 0; j < op.arg_count; ++j) {
+            const auto s = m_.arg_slots_[op.arg_begin + j];
+            use(s);
+            accumulate(s, m_.arg_coefs_[op.arg_begin + j]);
+          }
+          finish(op.out);
+          break;
+        case OpKind::Scale:
+          use(op.in);
+          accumulate(op.in, op.coef);
+          finish(op.out);
+          break;
+        case OpKind::LinearBlock: {
+          const std::uint32_t nv = op.arg_count, nu = op.arg_count2;
+          const std::uint32_t* outs = m_.arg_slots_.data() + op.arg_begin;
+          const std::uint32_t* ins = outs + nv;
+          for (std::uint32_t c = 0; c < nu; ++c) use(ins[c]);
+          for (std::uint32_t r = 0; r < nv; ++r) {
+            for (std::uint32_t c = 0; c < nu; ++c) {
+              const double mrc = m_.block_matrix_[op.in + r * nu + c];
+              if (mrc != 0.0) accumulate(ins[c], mrc);
+            }
+            finish(outs[r]);
+          }
+          break;
+        }
+        case OpKind::Source: state_[op.out] = kBase; push_step(k); break;
+        case OpKind::Law1: case OpKind::ModScale: case OpKind::ModDivide:
+          need(op.in);
+          state_[op.out] = kBase;
+          push_step(k);
+          break;
+        case OpKind::LawN:
+          for (std::uint32_t j = 0; j < op.arg_count; ++j) need(m_.arg_slots_[op.arg_begin + j]);
+          for (std::uint32_t j = 0; j < op.arg_count; ++j) state_[m_.arg_slots_[op.arg_begin + op.arg_count + j]] = kBase;
+          push_step(k);
+          break;
+      }
+    }
+    if (m_.audit_) {
+      for (const auto& p : m_.supplied_terms_) { need(p.e); need(p.f); }
+      for (const auto& p : m_.dissipated_terms_) { need(p.e); need(p.f); }
+    }
+    // x' rows.
+    std::vector<Expr> xd(ns);
+    for (std::size_t i = 0; i < ns; ++i) {
+      accumulate(m_.deriv_slot_[i], m_.deriv_sign_[i]);
+      xd[i] = take();
+      for (const auto& [b, c] : xd[i])
+        if (b >= ns && mat_[b]) emit(b);
+    }
+    push_step(CompiledModel::kNoOp);
+    for (std::size_t i = 0; i < ns; ++i) {
+      Expr& e = xd[i];
+      std::stable_partition(e.begin(), e.end(), [&](const auto& t) { return t.first < ns; });
+      const bool x_only = e.empty() || e.back().first < ns;
+      if (x_only && !e.empty() && e.size() <= 4) {
+        auto& f = m_.xd_fixed_[e.size() - 1];
+        f.target.push_back(static_cast<std::uint32_t>(i));
+        for (const auto& [b, c] : e) { f.idx.push_back(b); f.coef.push_back(c); }
+      } else {
+        m_.xd_rows_.push_back(make_row(static_cast<std::uint32_t>(i), e));
+      }
+    }
+    std::vector<Expr>().swap(expr_);
+  }
+
+  static constexpr std::size_t kMaxShared = 8;
+
+  void accumulate(std::uint32_t s, double c) {
+    auto add = [&](std::uint32_t b, double cb) {
+      if (!in_acc_[b]) { in_acc_[b] = 1; touched_.push_back(b); }
+      acc_[b] += cb;
+    };
+    if (state_[s] == kBase) add(s, c);
+    else if (state_[s] == kLinear) for (const auto& [b, cb] : expr_[s]) add(b, c * cb);
+    else throw ModelError({}, "internal: variable " + m_.slot_names_[s] + " is read before it is computed");
+  }
+  Expr take() {
+    Expr e;
+    e.reserve(touched_.size());
+    for (auto b : touched_) {
+      if (acc_[b] != 0.0) e.emplace_back(b, acc_[b]);
+      acc_[b] = 0.0;
+      in_acc_[b] = 0;
+    }
+    touched_.clear();
+    return e;
+  }
+  void finish(std::uint32_t out) {
+    expr_[out] = take();
+    state_[out] = kLinear;
+  }
+  void make_materialised(std::uint32_t s) {
+    mat_[s] = 1;
+    state_[s] = kBase;  // readers from now on read vars_[s]; expr_[s] keeps its row
+  }
+  // s must be valid in vars_ before the next nonlinear op.
+  void need(std::uint32_t s) {
+    if (state_[s] == kLinear) make_materialised(s);
+    if (s < m_.n_states_ && !emitted_[s]) {  // a state read by a law through vars_: copy it
+      emitted_[s] = 1;
+      m_.low_rows_.push_back(make_row(s, Expr{{s, 1.0}}));
+    } else if (mat_[s]) {
+      emit(s);
+    }
+  }
+  void emit(std::uint32_t s) {
+    if (emitted_[s]) return;
+    emitted_[s] = 1;
+    Expr& e = expr_[s];
+    for (const auto& [b, c] : e)
+      if (b >= m_.n_states_ && mat_[b]) emit(b);
+    std::stable_partition(e.begin(), e.end(), [&](const auto& t) { return t.first < m_.n_states_; });
+    m_.low_rows_.push_back(make_row(s, e));
+  }
+  CompiledModel::LowRow make_row(std::uint32_t target, const Expr& e) {
+    CompiledModel::LowRow r;
+    r.target = target;
+    r.begin = static_cast<std::uint32_t>(m_.low_idx_.size());
+    r.mid = r.begin;
+    for (const auto& [b, c] : e) {
+      m_.low_idx_.push_back(b);
+      m_.low_coef_.push_back(c);
+      if (b < m_.n_states_) ++r.mid;
+    }
+    r.end = static_cast<std::uint32_t>(m_.low_idx_.size());
+    return r;
+  }
+  void push_step(std::uint32_t op) {
+    m_.low_steps_.push_back({static_cast<std::uint32_t>(m_.low_rows_.size()), op});
+  }
+
+  std::vector<std::uint8_t> state_, mat_, emitted_, in_acc_;
+  std::vector<Expr> expr_;
+  std::vector<double> acc_;
+  std::vector<std::uint32_t> touched_;
 
   CompiledModel& m_;
   const BondGraph& g_;

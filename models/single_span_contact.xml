@@ -57,7 +57,8 @@
   <plot name="time_displacement" y="w_c" title="Transverse displacement at the contact point" hline="clearance, -clearance"/>
   <plot name="time_velocity" y="v_c" title="Transverse velocity at the contact point"/>
   <plot name="time_force" y="F_c" title="Contact force at the wellbore"/>
-  <plot name="hertz_law" x="w_c" y="F_c" title="Hertzian contact element: force vs displacement" vline="clearance, -clearance"/>
+  <plot name="hertz_law" x="penetration" y="F_c" title="Hertzian contact element: force vs penetration" style="points"/>
+  <plot name="force_position" x="w_c" y="F_c" title="Contact force vs position of the string" vline="clearance, -clearance" style="points"/>
   <plot name="phase_plane" x="w_c" y="v_c" title="Phase plane at the contact point" vline="clearance, -clearance"/>
   <plot name="phase_planes" x="w_c" y="v_c" cases="all" title="Phase planes below and above buckling" vline="clearance, -clearance"/>
 </model>

@@ -337,7 +337,8 @@ class Painter {
             p_.mtex("b", 1.0 + 1.6 / kTickText, (ax.ticks[i] - xr.lo) / (xr.hi - xr.lo), 0.5, ax.labels[i].c_str());
         for (std::size_t i = 0; i < ay.ticks.size(); ++i)
             p_.mtex("lv", 1.5 / kTickText, (ay.ticks[i] - yr.lo) / (yr.hi - yr.lo), 1.0, ay.labels[i].c_str());
-        if (ay.exponent != 0) p_.mtex("t", 0.6, 0.0, 0.5, exponent_text(ay.exponent).c_str());
+        // Left of the frame's top corner, clear of a centred title.
+        if (ay.exponent != 0) p_.mtex("lv", 1.5 / kTickText, 1.045, 1.0, exponent_text(ay.exponent).c_str());
         if (ax.exponent != 0)
             p_.mtex("b", 1.0 + 1.6 / kTickText + (f.x_label.empty() ? 1.3 : 1.9), 1.0, 1.0,
                     exponent_text(ax.exponent).c_str());

@@ -36,7 +36,7 @@ const std::vector<TagSchema>& schemas() {
       {"simulation", {}, {"t_end", "dt_out", "integrator", "accuracy", "max_step", "events"}},
       {"case", {"name"}, {"description"}},
       {"set", {"name", "value"}, {}},
-      {"plot", {"name", "y"}, {"x", "title", "x_label", "y_label", "cases", "equal_aspect", "hline", "vline"}},
+      {"plot", {"name", "y"}, {"x", "title", "x_label", "y_label", "cases", "equal_aspect", "hline", "vline", "style"}},
   };
   return s;
 }
@@ -168,6 +168,9 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
       get("equal_aspect", eq);
       if (!eq.empty() && eq != "true" && eq != "false") throw ModelError(c.where, "<plot> equal_aspect must be true or false");
       p.equal_aspect = eq == "true";
+      get("style", p.style);
+      if (p.style != "line" && p.style != "points" && p.style != "linepoints")
+        throw ModelError(c.where, "<plot> '" + p.name + "': style must be line, points or linepoints (got '" + p.style + "')");
       get("hline", hl);
       get("vline", vl);
       p.hline_exprs = split_list(hl, ',');

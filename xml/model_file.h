@@ -49,6 +49,7 @@ struct PlotSpec {
   std::string title, x_label, y_label;
   std::string cases;               // "" = one plot per case; "all" = one plot overlaying every case
   bool equal_aspect = false;
+  std::string style = "line";      // line | points | linepoints
   std::vector<double> hlines, vlines;  // reference lines (expressions of parameters, evaluated)
   std::vector<std::string> hline_exprs, vline_exprs;
   SourceLocation where;

@@ -215,7 +215,10 @@ TEST(BeamFeTorque, MatrixSplitsIntoConservativeAndEndParts) {
   EXPECT_LT(rest.cwiseAbs().maxCoeff(), 1e-9 * T);
 }
 
-TEST(BeamFeTorque, MatchesSineGalerkinAndGreenhill) {
+// Tolerance: the FE (40 elements) is converged to < 1e-5 relative (80 elements change f by < 4e-6
+// Hz); the sine series converges only algebraically, error ~ N^-3 (measured f1 error 1.45e-3 at
+// N = 16, 1.7e-4 at N = 32 for T = 0.9 T_cr, N = -50 kN), so with N = 40 they must agree to 2e-4.
+TEST(BeamFeTorque, MatchesSineGalerkin) {
   const double L = 20.0, Tcr = 2 * pi * kEI / L;
   auto model = span(L, 40);
   const double N0 = -50e3;
@@ -225,13 +228,44 @@ TEST(BeamFeTorque, MatchesSineGalerkinAndGreenhill) {
     for (double frac : {0.0, 0.3, 0.6, 0.9}) {
       const double T = frac * Tcr;
       const auto fe_w2 = fe::coupled_omega_squared(modes, T);
-      const auto gal = galerkin_torque(L, kEI, kMu, N, T, 16);
+      const auto gal = galerkin_torque(L, kEI, kMu, N, T, 40);
       for (int k = 0; k < 6; ++k) {  // 3 frequencies, each twice (the two whirl directions)
         const double a = signed_hz(fe_w2(k).real()), b = signed_hz(gal[static_cast<std::size_t>(k)].real());
-        std::printf("N %g T/Tcr %.1f k %d  FE %.6f Hz (Im w2 %.2e)  Galerkin %.6f Hz (Im %.2e)\n", N, frac, k, a,
-                    fe_w2(k).imag(), b, gal[static_cast<std::size_t>(k)].imag());
-        EXPECT_NEAR(a, b, 1e-3 * std::fabs(b) + 1e-6) << "N " << N << " T/Tcr " << frac << " k " << k;
+        EXPECT_LT(std::fabs(fe_w2(k).imag()), 1e-6 * std::fabs(fe_w2(k).real()));  // no flutter here
+        EXPECT_NEAR(a, b, 2e-4 * std::fabs(b)) << "N " << N << " T/Tcr " << frac << " k " << k;
       }
     }
   }
+}
+
+// Frequencies drop with torque; the lowest w^2 crosses 0 at Greenhill's T_cr = 2 pi EI / L (N = 0),
+// earlier under compression. Bisection on the FE's lowest Re w^2.
+TEST(BeamFeTorque, GreenhillCriticalTorque) {
+  const double L = 20.0, Tcr = 2 * pi * kEI / L;
+  const auto modes = fe::solve_beam(span(L, 40), 0);
+  double prev = 1e300;
+  for (double frac = 0.0; frac < 1.0; frac += 0.1) {
+    const double f1 = signed_hz(fe::coupled_omega_squared(modes, frac * Tcr)(0).real());
+    EXPECT_LT(f1, prev) << frac;
+    prev = f1;
+  }
+  const auto critical = [](const fe::BeamModes& m, double lo, double hi) {
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (fe::coupled_omega_squared(m, mid)(0).real() > 0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  EXPECT_NEAR(critical(modes, 0.5 * Tcr, 1.5 * Tcr), Tcr, 1e-5 * Tcr);
+  // Under a compression P: EI w'''' - i T w''' + P w'' = 0, w = w'' = 0 at both ends: roots
+  // r = i (T/EI +- sqrt((T/EI)^2 + 4 P/EI)) / 2, nontrivial iff (T/EI)^2 + 4 P / EI = (2 pi / L)^2,
+  // T_cr = 2 sqrt(EI (pi^2 EI / L^2 - P)).
+  auto model = span(L, 40);
+  const double P = 50e3;
+  model.axial_force = [P](double) { return -P; };
+  const auto loaded = fe::solve_beam(model, 0);
+  const double Tcr_P = 2 * std::sqrt(kEI * (pi * pi * kEI / (L * L) - P));
+  EXPECT_NEAR(critical(loaded, 0.2 * Tcr, 1.2 * Tcr), Tcr_P, 1e-4 * Tcr_P);
+  std::printf("T_cr = %.6g N m (2 pi EI/L = %.6g), under 50 kN: %.6g (closed form %.6g)\n", critical(modes, 0.5 * Tcr, 1.5 * Tcr), Tcr,
+              critical(loaded, 0.2 * Tcr, 1.2 * Tcr), Tcr_P);
 }
