@@ -169,6 +169,8 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
   }
   std::sort(stabilizers_.begin(), stabilizers_.end());
   torque_ = a.get("torque");
+  if (torque_ != 0.0 && a.get("planes") != 2.0)
+    fail("torque = " + num(torque_) + " N*m couples the two lateral planes: it needs planes = 2");
   n_modes_ = static_cast<std::size_t>(a.get("modes"));
   planes_ = static_cast<std::size_t>(a.get("planes"));
   initial_mode_ = static_cast<std::size_t>(a.get("initial_mode"));

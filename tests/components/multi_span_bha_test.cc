@@ -282,5 +282,51 @@ TEST(MultiSpanBha, FreeVibrationAndOutputs) {
   EXPECT_NEAR(bha.shape(1, 5.0), std::sin(pi / 4), 1e-4);
 }
 
+
+// Torque coupling: the compiled modal bond graph (8 FE modes per plane, C-field + end-slope sources)
+// against the full two-plane FE eigenproblem (fe::coupled_frequencies_hz, no truncation), and the
+// energy audit: the conservative part is stored in the C-field, the end part's work is supplied.
+TEST(MultiSpanBha, TorqueCouplesPlanesAndKeepsEnergyBalance) {
+  const double L = 20.0, Tcr = 2 * pi * kEI / L;
+  for (double frac : {0.3, 0.7}) {
+    Assembly a;
+    auto p = one_span(L, 0.0, 8);
+    p["torque"] = frac * Tcr;
+    p["initial_amplitude"] = 0.01;
+    a.add("MultiSpanBha", "bha", p, {{"q", 7.0, {}}});
+    auto& bha = a.get<dc::MultiSpanBha>("bha");
+    ASSERT_TRUE(bha.torque_coupled());
+    EXPECT_GT(bha.torque_end().cwiseAbs().maxCoeff(), 0.0);  // pinned ends: the end slopes are free
+    a.probe("x", "bha", "q.x.displacement");
+    a.probe("y", "bha", "q.y.displacement");
+    auto m = a.compile();
+    const auto w = eigen_frequencies(*m);
+    const auto full = dc::fe::coupled_frequencies_hz(bha.beam(), frac * Tcr);
+    ASSERT_EQ(w.size(), 16u);
+    for (std::size_t k = 0; k < 6; ++k) {
+      std::printf("T/Tcr %.1f k %zu bond graph %.6f Hz full FE %.6f Hz uncoupled %.6f\n", frac, k, w[k] / (2 * pi), full[k],
+                  bha.frequency(k / 2 + 1));
+      EXPECT_NEAR(w[k] / (2 * pi), full[k], 2e-3 * full[k]) << frac << " " << k;
+    }
+    EXPECT_LT(w[0] / (2 * pi), bha.frequency(1));  // torque lowers the frequency
+    // Free vibration: the x deflection feeds y through the torque; the audit balances.
+    double max_y = 0;
+    const double T1 = 1.0 / bha.frequency(1);
+    const auto x = run_rk4(*m, 2 * T1, 20000, 50, [&](double t, const double* s) {
+      max_y = std::max(max_y, std::fabs(outputs_at(*m, t, s)[1]));
+    });
+    EXPECT_GT(max_y, 1e-4);
+    const auto audit = m->energy_audit(2 * T1, x.data());
+    std::printf("  stored %.6g supplied %.6g residual %.3g\n", audit.stored, audit.supplied, audit.residual);
+    EXPECT_GT(std::fabs(audit.supplied), 1e-6 * audit.stored);  // the end part does work
+    EXPECT_LT(std::fabs(audit.residual), 1e-7 * audit.stored);
+  }
+  Assembly b;
+  auto p = one_span(L, 0.0, 2);
+  p["torque"] = 1e4;
+  p["planes"] = 1;
+  EXPECT_TRUE(contains(error_of([&] { b.add("MultiSpanBha", "bha", p); }), "planes = 2"));
+}
+
 }  // namespace
 }  // namespace drillbond
