@@ -90,6 +90,34 @@ TEST(ModelFile, NonlinearLawsAndModulatedSources) {
   EXPECT_FALSE(b.model->is_linear());
 }
 
+TEST(ModelFile, CFieldCouplesTwoPortsConservatively) {
+  // Two masses on a 2-port C-field with E(q) = k1 q1^2/2 + k2 q2^2/2 + kc (q1 - q2)^2/2:
+  // e1 = dE/dq1, e2 = dE/dq2. Stored energy from the field law (numerical line integral) must
+  // equal E(q) (the field is conservative), and the derivatives follow the laws.
+  auto b = load_string(R"X(<model name="field">
+    <parameter name="k1" value="3"/><parameter name="k2" value="5"/><parameter name="kc" value="2"/>
+    <element id="m1" type="I" inertance="1" p0="0.5"/>
+    <element id="m2" type="I" inertance="2" p0="-1"/>
+    <element id="v1" type="1"/><element id="v2" type="1"/>
+    <element id="K" type="C-field" laws="k1*q1 + kc*(q1-q2); k2*q2 - kc*(q1-q2)" initial="0.1; -0.2"/>
+    <bond from="v1" to="m1"/><bond from="v1" to="K"/>
+    <bond from="v2" to="m2"/><bond from="v2" to="K"/>
+  </model>)X");
+  auto& m = *b.model;
+  ASSERT_EQ(m.physical_state_count(), 4u);  // p_m1, p_m2, q_K[1], q_K[2]
+  std::vector<double> x(m.state_size());
+  m.initial_state(x.data());
+  const double q1 = 0.1, q2 = -0.2;
+  const double E = 3 * q1 * q1 / 2 + 5 * q2 * q2 / 2 + 2 * (q1 - q2) * (q1 - q2) / 2 + 0.25 / 2 + 1.0 / 4;
+  EXPECT_NEAR(m.stored_energy(0, x.data()), E, 1e-12);
+  std::vector<double> xd(m.state_size());
+  m.derivatives(0, x.data(), xd.data());
+  EXPECT_NEAR(xd[0], -(3 * q1 + 2 * (q1 - q2)), 1e-14);  // dp1/dt = -e1
+  EXPECT_NEAR(xd[1], -(5 * q2 - 2 * (q1 - q2)), 1e-14);
+  EXPECT_NEAR(xd[2], 0.5, 1e-14);   // dq1/dt = v1 = p1/m1
+  EXPECT_NEAR(xd[3], -0.5, 1e-14);  // dq2/dt = v2 = p2/m2
+}
+
 TEST(ModelFile, CasesAndPlotsParsed) {
   auto spec = parse_string(R"(<model name="c">
     <parameter name="WOB" value="1"/>
