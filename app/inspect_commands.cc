@@ -1,7 +1,9 @@
 // equations, modes, dot, components, integrators.
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include "app/output.h"
 #include "components/component.h"
 #include "graph/dot.h"
+#include "plot/figure.h"
 #include "sim/integrator.h"
 #include "sim/linear_analysis.h"
 #include "xml/model_file.h"
@@ -51,6 +54,99 @@ std::vector<int> parse_orders(const std::string& s) {
   return out;
 }
 
+// Distinct oscillatory frequencies [Hz] of a model linearised at its initial state (the two lateral
+// planes give equal pairs: values within 1e-6 relative are merged).
+std::vector<double> distinct_frequencies(const ModelArgs& a, const std::map<std::string, double>& extra) {
+  xml::BuildOptions o;
+  o.overrides = parse_sets(a.sets);
+  for (const auto& [k, v] : extra) o.overrides[k] = v;
+  o.compile.energy_audit = false;
+  auto b = xml::build(xml::parse_file(a.model), o);
+  Eigen::VectorXd x0(static_cast<Eigen::Index>(b.model->state_size()));
+  b.model->initial_state(x0.data());
+  std::vector<double> f;
+  for (const auto& md : modes_from_matrix(linearize(*b.model, 0.0, x0).A))
+    if (md.oscillatory && (f.empty() || md.frequency_hz > f.back() * (1 + 1e-6))) f.push_back(md.frequency_hz);
+  return f;
+}
+
+// Campbell-style chart: natural frequencies vs rotary speed with the order lines f = k rpm / 60.
+void write_campbell(const ModelArgs& a, const std::vector<int>& orders_in, double rpm_max, const std::string& prefix) {
+  const std::vector<int> orders = orders_in.empty() ? std::vector<int>{1, 3} : orders_in;
+  const int kmin = *std::min_element(orders.begin(), orders.end());
+  const int kmax = *std::max_element(orders.begin(), orders.end());
+  const auto f0 = distinct_frequencies(a, {});
+  if (f0.empty()) throw std::runtime_error("--campbell: the linearised model has no oscillatory mode");
+  if (!(rpm_max > 0)) rpm_max = 1.2 * 60.0 * f0[std::min<std::size_t>(2, f0.size() - 1)] / kmin;
+  // A model parameter named rpm / RPM: re-linearise over the speed range.
+  const auto spec = xml::parse_file(a.model);
+  std::string rpm_name;
+  for (const auto& [name, attr] : spec.parameters)
+    if (name == "rpm" || name == "RPM") rpm_name = name;
+  const double f_top = 1.1 * kmax * rpm_max / 60.0;
+  std::size_t shown = 0;
+  while (shown < f0.size() && (shown < 3 || f0[shown] <= f_top)) ++shown;
+  std::vector<double> rpms;
+  std::vector<std::vector<double>> f;  // f[i][mode]
+  const int steps = rpm_name.empty() ? 1 : 12;
+  for (int i = 0; i <= steps; ++i) {
+    const double r = rpm_max * i / steps;
+    rpms.push_back(r);
+    f.push_back(rpm_name.empty() ? f0 : distinct_frequencies(a, {{rpm_name, r}}));
+  }
+  plot::Figure fig;
+  fig.title = "Campbell chart: " + spec.name + (rpm_name.empty() ? " (non-rotating model: frequencies constant)"
+                                                                  : " (re-linearised at " + rpm_name + " = 0.." + format_double(rpm_max) + ")");
+  fig.x_label = "rotary speed [rpm]";
+  fig.y_label = "frequency [Hz]";
+  fig.x_range = std::make_pair(0.0, rpm_max);
+  double fmax = 0;
+  std::cout << "Campbell chart (" << (rpm_name.empty() ? "frequencies independent of speed" : "parameter " + rpm_name) << "):\n";
+  for (std::size_t n = 0; n < shown; ++n) {
+    plot::Series s;
+    s.label = "mode " + std::to_string(n + 1);
+    for (std::size_t i = 0; i < rpms.size(); ++i) {
+      const double v = n < f[i].size() ? f[i][n] : std::nan("");
+      s.x.push_back(rpms[i]);
+      s.y.push_back(v);
+      if (std::isfinite(v)) fmax = std::max(fmax, v);
+    }
+    if (rpm_name.empty()) {  // horizontal line over the full range
+      s.x.push_back(rpm_max);
+      s.y.push_back(f0[n]);
+    }
+    fig.series.push_back(std::move(s));
+  }
+  for (int k : orders) {
+    plot::Series line, pts;
+    line.label = std::to_string(k) + "x: f = " + std::to_string(k) + " rpm/60";
+    line.x = {0.0, rpm_max};
+    line.y = {0.0, k * rpm_max / 60.0};
+    std::string crit;
+    for (std::size_t n = 0; n < shown; ++n)
+      for (std::size_t i = 0; i + 1 < rpms.size() || (rpm_name.empty() && i == 0); ++i) {
+        const double r0 = rpms[i], r1 = rpm_name.empty() ? rpm_max : rpms[i + 1];
+        const double fa = n < f[i].size() ? f[i][n] : std::nan("");
+        const double fb = rpm_name.empty() ? fa : (n < f[i + 1].size() ? f[i + 1][n] : std::nan(""));
+        const double ga = fa - k * r0 / 60.0, gb = fb - k * r1 / 60.0;
+        if (!(std::isfinite(ga) && std::isfinite(gb)) || ga < 0 || gb > 0 || ga == gb) continue;
+        const double r = r0 + (r1 - r0) * ga / (ga - gb);
+        pts.x.push_back(r);
+        pts.y.push_back(k * r / 60.0);
+        crit += (crit.empty() ? "" : ", ") + format_double(std::round(r * 10) / 10);
+        std::cout << "  order " << k << "x crosses mode " << (n + 1) << " at " << std::setprecision(5) << r << " rpm\n";
+      }
+    fig.series.push_back(std::move(line));
+    pts.label = std::to_string(k) + "x critical speeds [rpm]: " + (crit.empty() ? "none below " + format_double(rpm_max) : crit);
+    pts.style = plot::Series::Style::Points;
+    if (!pts.x.empty()) fig.series.push_back(std::move(pts));
+  }
+  fig.y_range = std::make_pair(0.0, std::max(1.05 * fmax, 1.05 * kmax * rpm_max / 60.0 > 3 * fmax ? 1.05 * fmax : 1.05 * kmax * rpm_max / 60.0));
+  const auto res = plot::write_figure(fig, prefix);
+  for (const auto& w : res.warnings) std::cerr << "warning: " << w << "\n";
+  for (const auto& file : res.files) std::cout << "wrote " << file << "\n";
+}
+
 }  // namespace
 
 void add_inspect_commands(CLI::App& app, int& exit_code) {
@@ -69,11 +165,18 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
     auto a = std::make_shared<ModelArgs>();
     auto csv = std::make_shared<std::string>();
     auto orders = std::make_shared<std::string>();
+    auto campbell = std::make_shared<std::string>();
+    auto rpm_max = std::make_shared<double>(0.0);
     auto* cmd = app.add_subcommand("modes", "Natural frequencies and damping of the model linearised at its initial state");
     add_model_args(cmd, *a);
     cmd->add_option("--csv", *csv, "Also write the table as CSV (mode,frequency_hz,damping_ratio,kind[,critical_rpm_Kx...])");
     cmd->add_option("--orders", *orders, "Excitation orders for critical rotary speeds, e.g. 1,3 (N_crit = 60 f / k)");
-    cmd->callback([a, csv, orders, &exit_code] {
+    cmd->add_option("--campbell", *campbell,
+                    "Write a Campbell chart FILE_PREFIX.svg/.png: natural frequencies vs rpm with the --orders lines "
+                    "(default 1,3) and their crossings; a model parameter rpm/RPM is swept to re-linearise");
+    cmd->add_option("--rpm-max", *rpm_max, "Campbell chart speed range 0..R rpm (default 1.2 x the 3rd mode's lowest-order critical speed)")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([a, csv, orders, campbell, rpm_max, &exit_code] {
       auto b = build_from(*a);
       auto& m = *b.model;
       Eigen::VectorXd x0(static_cast<Eigen::Index>(m.state_size()));
@@ -111,6 +214,7 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
       if (neutral) std::cout << neutral << " neutral state(s) with zero eigenvalue not listed (e.g. a contact inside its clearance)\n";
       for (const auto& note : b.notes) std::cout << "note: " << note << "\n";
       if (!csv->empty()) write_file_atomic(*csv, table.str());
+      if (!campbell->empty()) write_campbell(*a, ks, *rpm_max, *campbell);
       exit_code = kOk;
     });
   }

@@ -1,4 +1,5 @@
 #include "app/sweep.h"
+#include "app/mechanical_modes.h"
 
 #include <Eigen/Dense>
 
@@ -259,9 +260,7 @@ int run_sweep(const SweepOptions& o) {
       Eigen::VectorXd x0(static_cast<Eigen::Index>(m.state_size()));
       m.initial_state(x0.data());
       const auto lin = linearize(m, 0.0, x0);
-      std::vector<Mode> md;  // neutral states (a contact inside its clearance) are not modes
-      for (const auto& mode : modes_from_matrix(lin.A))
-        if (mode.kind != ModeKind::Neutral) md.push_back(mode);
+      const auto md = mechanical_modes(modes_from_matrix(lin.A));  // one entry per mode, no neutral states
       const auto n = static_cast<std::size_t>(o.modes);
       for (std::size_t k = 0; k < n; ++k) {
         pr.y.push_back(k < md.size() ? md[k].frequency_hz : std::nan(""));

@@ -171,6 +171,29 @@ std::vector<double> eigen_frequencies(CompiledModel& m) {
   return w;
 }
 
+// The same from a central-difference Jacobian (fields and state-modulated sources have no analytic one;
+// the model is linear, so the differences are exact to rounding).
+std::vector<double> eigen_frequencies_fd(CompiledModel& m) {
+  const std::size_t n = m.physical_state_count(), N = m.state_size();
+  std::vector<double> x(N, 0.0), fp(N), fm(N);
+  Eigen::MatrixXd A(n, n);
+  for (std::size_t c = 0; c < n; ++c) {
+    const double h = 1e-3;
+    x[c] = h;
+    m.derivatives(0.0, x.data(), fp.data());
+    x[c] = -h;
+    m.derivatives(0.0, x.data(), fm.data());
+    x[c] = 0;
+    for (std::size_t r = 0; r < n; ++r) A(r, c) = (fp[r] - fm[r]) / (2 * h);
+  }
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  std::vector<double> w;
+  for (Eigen::Index i = 0; i < ev.size(); ++i)
+    if (ev[i].imag() > 1e-9 * ev.cwiseAbs().maxCoeff()) w.push_back(ev[i].imag());
+  std::sort(w.begin(), w.end());
+  return w;
+}
+
 struct Registered {
   Registered() { dc::register_multi_span_bha(); }
 } registered;
@@ -300,7 +323,7 @@ TEST(MultiSpanBha, TorqueCouplesPlanesAndKeepsEnergyBalance) {
     a.probe("x", "bha", "q.x.displacement");
     a.probe("y", "bha", "q.y.displacement");
     auto m = a.compile();
-    const auto w = eigen_frequencies(*m);
+    const auto w = eigen_frequencies_fd(*m);
     const auto full = dc::fe::coupled_frequencies_hz(bha.beam(), frac * Tcr);
     ASSERT_EQ(w.size(), 16u);
     for (std::size_t k = 0; k < 6; ++k) {

@@ -1,0 +1,14 @@
+#pragma once
+// Presents eigen-modes per mechanical mode: a buckled (negative-stiffness) mode with damping has
+// two real roots s1 > 0 > s2 of m s^2 + c s + k = 0; they are merged into one unstable entry with
+// frequency sqrt(|s1 s2|)/2pi = sqrt(|k|/m)/2pi, so tables and sweeps keep one entry per mode and
+// the curve through the buckling load stays continuous. Neutral (zero) eigenvalues are dropped.
+#include <vector>
+
+#include "sim/linear_analysis.h"
+
+namespace drillbond::app {
+
+std::vector<Mode> mechanical_modes(const std::vector<Mode>& modes);
+
+}  // namespace drillbond::app
