@@ -55,7 +55,7 @@ std::vector<int> parse_orders(const std::string& s) {
 }
 
 // Distinct oscillatory frequencies [Hz] of a model linearised at its initial state (the two lateral
-// planes give equal pairs: values within 1e-6 relative are merged).
+// planes give equal pairs, split slightly by a drive torque: values within 1e-3 relative are merged).
 std::vector<double> distinct_frequencies(const ModelArgs& a, const std::map<std::string, double>& extra) {
   xml::BuildOptions o;
   o.overrides = parse_sets(a.sets);
@@ -66,7 +66,7 @@ std::vector<double> distinct_frequencies(const ModelArgs& a, const std::map<std:
   b.model->initial_state(x0.data());
   std::vector<double> f;
   for (const auto& md : modes_from_matrix(linearize(*b.model, 0.0, x0).A))
-    if (md.oscillatory && (f.empty() || md.frequency_hz > f.back() * (1 + 1e-6))) f.push_back(md.frequency_hz);
+    if (md.oscillatory && (f.empty() || md.frequency_hz > f.back() * (1 + 1e-3))) f.push_back(md.frequency_hz);
   return f;
 }
 
@@ -77,15 +77,16 @@ void write_campbell(const ModelArgs& a, const std::vector<int>& orders_in, doubl
   const int kmax = *std::max_element(orders.begin(), orders.end());
   const auto f0 = distinct_frequencies(a, {});
   if (f0.empty()) throw std::runtime_error("--campbell: the linearised model has no oscillatory mode");
-  if (!(rpm_max > 0)) rpm_max = 1.2 * 60.0 * f0[std::min<std::size_t>(2, f0.size() - 1)] / kmin;
+  if (!(rpm_max > 0)) rpm_max = 10.0 * std::ceil(1.2 * 6.0 * f0[std::min<std::size_t>(2, f0.size() - 1)] / kmin);
   // A model parameter named rpm / RPM: re-linearise over the speed range.
   const auto spec = xml::parse_file(a.model);
   std::string rpm_name;
   for (const auto& [name, attr] : spec.parameters)
     if (name == "rpm" || name == "RPM") rpm_name = name;
-  const double f_top = 1.1 * kmax * rpm_max / 60.0;
+  // Modes crossed by the lowest order line, one more, at least 3.
+  const double f_low = kmin * rpm_max / 60.0;
   std::size_t shown = 0;
-  while (shown < f0.size() && (shown < 3 || f0[shown] <= f_top)) ++shown;
+  while (shown < f0.size() && (shown < 3 || f0[shown - 1] <= f_low)) ++shown;
   std::vector<double> rpms;
   std::vector<std::vector<double>> f;  // f[i][mode]
   const int steps = rpm_name.empty() ? 1 : 12;
@@ -95,8 +96,7 @@ void write_campbell(const ModelArgs& a, const std::vector<int>& orders_in, doubl
     f.push_back(rpm_name.empty() ? f0 : distinct_frequencies(a, {{rpm_name, r}}));
   }
   plot::Figure fig;
-  fig.title = "Campbell chart: " + spec.name + (rpm_name.empty() ? " (non-rotating model: frequencies constant)"
-                                                                  : " (re-linearised at " + rpm_name + " = 0.." + format_double(rpm_max) + ")");
+  fig.title = "Campbell chart: " + spec.name;
   fig.x_label = "rotary speed [rpm]";
   fig.y_label = "frequency [Hz]";
   fig.x_range = std::make_pair(0.0, rpm_max);
@@ -141,7 +141,7 @@ void write_campbell(const ModelArgs& a, const std::vector<int>& orders_in, doubl
     pts.style = plot::Series::Style::Points;
     if (!pts.x.empty()) fig.series.push_back(std::move(pts));
   }
-  fig.y_range = std::make_pair(0.0, std::max(1.05 * fmax, 1.05 * kmax * rpm_max / 60.0 > 3 * fmax ? 1.05 * fmax : 1.05 * kmax * rpm_max / 60.0));
+  fig.y_range = std::make_pair(0.0, 1.9 * fmax);  // headroom for the legend
   const auto res = plot::write_figure(fig, prefix);
   for (const auto& w : res.warnings) std::cerr << "warning: " << w << "\n";
   for (const auto& file : res.files) std::cout << "wrote " << file << "\n";

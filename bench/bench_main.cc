@@ -68,6 +68,10 @@ void rhs_framework(benchmark::State& state, bn::SpanModel& sm) {
   set_alloc_counter(state, bn::allocation_count() - a0);
   state.counters["states"] = static_cast<double>(sm.model->state_size());
   state.counters["ops"] = static_cast<double>(sm.model->op_count());
+  const auto low = sm.model->lowered_stats();
+  state.counters["low_nl"] = static_cast<double>(low.nonlinear_ops);
+  state.counters["low_rows"] = static_cast<double>(low.rows + low.xdot_rows);
+  state.counters["low_terms"] = static_cast<double>(low.terms);
 }
 
 void rhs_hand(benchmark::State& state, const bn::ModalContactParams& p) {
@@ -123,6 +127,8 @@ void BM_Rhs_Chain_Framework(benchmark::State& state) {
   set_alloc_counter(state, bn::allocation_count() - a0);
   state.counters["elements"] = static_cast<double>(m->graph().element_count());
   state.counters["ops"] = static_cast<double>(m->op_count());
+  state.counters["low_rows"] = static_cast<double>(m->lowered_stats().rows + m->lowered_stats().xdot_rows);
+  state.counters["low_terms"] = static_cast<double>(m->lowered_stats().terms);
   state.counters["ns_per_element"] = benchmark::Counter(static_cast<double>(m->graph().element_count()),
                                                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }

@@ -134,15 +134,46 @@ namespace {
   return s;
 }
 
-template <int W>
+template <int W, bool Add, bool Contiguous>
 void fixed_rows(const std::uint32_t* target, std::size_t n, const std::uint32_t* idx, const double* coef,
-                const double* x, double* xdot) {
+                const double* src, double* xdot) {
+  double* out = Contiguous ? xdot + target[0] : xdot;
   for (std::size_t r = 0; r < n; ++r) {
     const std::uint32_t* i = idx + r * W;
     const double* c = coef + r * W;
-    double s = c[0] * x[i[0]];
-    for (int j = 1; j < W; ++j) s += c[j] * x[i[j]];
-    xdot[target[r]] = s;
+    double s = c[0] * src[i[0]];
+    for (int j = 1; j < W; ++j) s += c[j] * src[i[j]];
+    const std::size_t t = Contiguous ? r : target[r];
+    if constexpr (Add) out[t] += s;
+    else out[t] = s;
+  }
+}
+
+template <int W, bool Add>
+void fixed_rows(const CompiledModel::XdotBlock& b, const double* src, double* xdot) {
+  if (b.contiguous) fixed_rows<W, Add, true>(b.target.data(), b.rows, b.idx.data(), b.coef.data(), src, xdot);
+  else fixed_rows<W, Add, false>(b.target.data(), b.rows, b.idx.data(), b.coef.data(), src, xdot);
+}
+
+template <bool Add>
+void csr_rows(const std::uint32_t* target, std::size_t n, const std::uint32_t* ptr, const std::uint32_t* idx,
+              const double* coef, const double* src, double* xdot) {
+  for (std::size_t r = 0; r < n; ++r) {
+    double s = 0.0;
+    for (std::uint32_t k = ptr[r]; k < ptr[r + 1]; ++k) s += coef[k] * src[idx[k]];
+    if constexpr (Add) xdot[target[r]] += s;
+    else xdot[target[r]] = s;
+  }
+}
+
+template <bool Add>
+void block_rows(const CompiledModel::XdotBlock& b, const double* src, double* xdot) {
+  switch (b.width) {
+    case 0: csr_rows<Add>(b.target.data(), b.rows, b.ptr.data(), b.idx.data(), b.coef.data(), src, xdot); break;
+    case 1: fixed_rows<1, Add>(b, src, xdot); break;
+    case 2: fixed_rows<2, Add>(b, src, xdot); break;
+    case 3: fixed_rows<3, Add>(b, src, xdot); break;
+    default: fixed_rows<4, Add>(b, src, xdot); break;
   }
 }
 
@@ -161,23 +192,23 @@ void CompiledModel::run_lowered(double t, const double* x, double* xdot) {
       run_nonlinear(ops_[st.op], v, ctx, arg_slots_.data(), arg_coefs_.data(), law_in_.data(), law_out_.data());
   }
   if (!xdot) return;
-  {
-    const auto& f = xd_fixed_[0];
-    fixed_rows<1>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
+  for (const XdotBlock& b : xd_blocks_) {
+    const double* src = b.from_v ? v : x;
+    if (b.add) block_rows<true>(b, src, xdot);
+    else block_rows<false>(b, src, xdot);
   }
-  {
-    const auto& f = xd_fixed_[1];
-    fixed_rows<2>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
+}
+
+CompiledModel::LoweredStats CompiledModel::lowered_stats() const {
+  LoweredStats st;
+  for (const auto& s : low_steps_) st.nonlinear_ops += s.op != kNoOp;
+  st.rows = low_rows_.size();
+  st.terms = low_idx_.size();
+  for (const auto& b : xd_blocks_) {
+    if (!b.add) st.xdot_rows += b.rows;
+    st.terms += b.idx.size();
   }
-  {
-    const auto& f = xd_fixed_[2];
-    fixed_rows<3>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
-  }
-  {
-    const auto& f = xd_fixed_[3];
-    fixed_rows<4>(f.target.data(), f.target.size(), f.idx.data(), f.coef.data(), x, xdot);
-  }
-  for (const LowRow& row : xd_rows_) xdot[row.target] = row_value(row, idx, coef, x, v);
+  return st;
 }
 
 void CompiledModel::derivatives(double t, const double* x, double* xdot) {

@@ -101,6 +101,11 @@ class CompiledModel final : public OdeSystem {
   bool has_energy_audit() const { return audit_; }
   bool is_linear() const { return linear_; }
   std::size_t op_count() const { return ops_.size(); }
+  // Size of the lowered run-time program of derivatives() (benchmarks, diagnostics).
+  struct LoweredStats {
+    std::size_t nonlinear_ops = 0, rows = 0, xdot_rows = 0, terms = 0;
+  };
+  LoweredStats lowered_stats() const;
 
   // Runs the program at (t, x) and returns the filled variable slots (valid until the next call).
   const double* evaluate(double t, const double* x);
@@ -140,6 +145,14 @@ class CompiledModel final : public OdeSystem {
   // A row of the lowered program (see below):
   // out = sum_{k in [begin, mid)} coef[k] * x[idx[k]] + sum_{k in [mid, end)} coef[k] * vars[idx[k]].
   struct LowRow { std::uint32_t target, begin, mid, end; };
+  struct XdotBlock {
+    std::uint32_t width = 0;
+    bool from_v = false, add = false;
+    bool contiguous = false;  // rows write target[0], target[0] + 1, ... (target holds one entry)
+    std::size_t rows = 0;
+    std::vector<std::uint32_t> target, idx, ptr;
+    std::vector<double> coef;
+  };
 
  private:
   friend class ModelLayout;
@@ -201,10 +214,10 @@ class CompiledModel final : public OdeSystem {
   std::vector<LowStep> low_steps_;
   std::vector<std::uint32_t> low_idx_;
   std::vector<double> low_coef_;
-  // x' rows of width W = 1..4 reading only x, as fixed-width arrays (row r: idx/coef[r*W .. r*W+W)).
-  struct FixedRows { std::vector<std::uint32_t> target, idx; std::vector<double> coef; };
-  FixedRows xd_fixed_[4];
-  std::vector<LowRow> xd_rows_;      // the other x' rows (wide, or reading nonlinear outputs)
+  // x' as blocks of rows: each row is x'[target] (=|+=) sum coef * src[idx], src = x or vars_. Width 1..4:
+  // fixed-width rows (row r: idx/coef[r*W .. r*W+W)); width 0: CSR rows (ptr). Assigning blocks come
+  // first, then the adding ones (the nonlinear parts of rows that also read x).
+  std::vector<XdotBlock> xd_blocks_;
 };
 
 }  // namespace drillbond

@@ -623,22 +623,66 @@ class ModelCompiler {
         if (b >= ns && mat_[b]) emit(b);
     }
     push_step(CompiledModel::kNoOp);
+    // Blocks keyed by (width 0..4, from_v, add); width 0 = CSR for wider rows.
+    std::vector<CompiledModel::XdotBlock> blocks(20);
+    auto block = [&](std::size_t w, bool from_v, bool add) -> CompiledModel::XdotBlock& {
+      auto& bl = blocks[(add ? 10 : 0) + (from_v ? 5 : 0) + (w <= 4 ? w : 0)];
+      bl.width = static_cast<std::uint32_t>(w <= 4 ? w : 0);
+      bl.from_v = from_v;
+      bl.add = add;
+      if (bl.ptr.empty()) bl.ptr.push_back(0);
+      return bl;
+    };
+    auto put = [&](std::uint32_t target, const Expr::const_iterator b, const Expr::const_iterator e, bool from_v, bool add) {
+      const auto w = static_cast<std::size_t>(e - b);
+      auto& bl = block(w, from_v, add);
+      bl.target.push_back(target);
+      for (auto it = b; it != e; ++it) { bl.idx.push_back(it->first); bl.coef.push_back(it->second); }
+      bl.ptr.push_back(static_cast<std::uint32_t>(bl.idx.size()));
+    };
     for (std::size_t i = 0; i < ns; ++i) {
       Expr& e = xd[i];
-      std::stable_partition(e.begin(), e.end(), [&](const auto& t) { return t.first < ns; });
-      const bool x_only = e.empty() || e.back().first < ns;
-      if (x_only && !e.empty() && e.size() <= 4) {
-        auto& f = m_.xd_fixed_[e.size() - 1];
-        f.target.push_back(static_cast<std::uint32_t>(i));
-        for (const auto& [b, c] : e) { f.idx.push_back(b); f.coef.push_back(c); }
+      const auto mid = std::stable_partition(e.begin(), e.end(), [&](const auto& t) { return t.first < ns; });
+      const auto t = static_cast<std::uint32_t>(i);
+      if (mid != e.begin()) {
+        put(t, e.begin(), mid, false, false);
+        if (mid != e.end()) put(t, mid, e.end(), true, true);
       } else {
-        m_.xd_rows_.push_back(make_row(static_cast<std::uint32_t>(i), e));
+        put(t, e.begin(), e.end(), true, false);  // no x terms (or none at all: width 0, x' = 0)
       }
     }
+    for (auto& bl : blocks) {
+      if (bl.target.empty()) continue;
+      bl.rows = bl.target.size();
+      if (!bl.width) { m_.xd_blocks_.push_back(std::move(bl)); continue; }
+      // Split fixed-width blocks: long runs of consecutive targets need no target array.
+      const std::size_t W = bl.width;
+      CompiledModel::XdotBlock rest;
+      rest.width = bl.width; rest.from_v = bl.from_v; rest.add = bl.add;
+      for (std::size_t r = 0; r < bl.rows;) {
+        std::size_t e = r + 1;
+        while (e < bl.rows && bl.target[e] == bl.target[e - 1] + 1) ++e;
+        CompiledModel::XdotBlock& dst = e - r >= kMinRun ? m_.xd_blocks_.emplace_back() : rest;
+        if (e - r >= kMinRun) {
+          dst.width = bl.width; dst.from_v = bl.from_v; dst.add = bl.add; dst.contiguous = true;
+          dst.target.push_back(bl.target[r]);
+        } else {
+          dst.target.insert(dst.target.end(), bl.target.begin() + static_cast<std::ptrdiff_t>(r), bl.target.begin() + static_cast<std::ptrdiff_t>(e));
+        }
+        dst.rows += e - r;
+        dst.idx.insert(dst.idx.end(), bl.idx.begin() + static_cast<std::ptrdiff_t>(r * W), bl.idx.begin() + static_cast<std::ptrdiff_t>(e * W));
+        dst.coef.insert(dst.coef.end(), bl.coef.begin() + static_cast<std::ptrdiff_t>(r * W), bl.coef.begin() + static_cast<std::ptrdiff_t>(e * W));
+        r = e;
+      }
+      if (rest.rows) m_.xd_blocks_.push_back(std::move(rest));
+    }
+    // Assigning blocks before adding ones.
+    std::stable_partition(m_.xd_blocks_.begin(), m_.xd_blocks_.end(), [](const auto& b) { return !b.add; });
     std::vector<Expr>().swap(expr_);
   }
 
   static constexpr std::size_t kMaxShared = 8;
+  static constexpr std::size_t kMinRun = 8;
 
   void accumulate(std::uint32_t s, double c) {
     auto add = [&](std::uint32_t b, double cb) {

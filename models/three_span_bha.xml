@@ -9,11 +9,15 @@
   <parameter name="RPM" value="60" unit="rev/min"/>
   <parameter name="c" value="0.053975" unit="m"/>
   <parameter name="Kc" value="5e9" unit="N/m^1.5"/>
+  <parameter name="TQ" value="20e3" unit="N*m"/>       <!-- drive torque (couples the planes) -->
+  <parameter name="NM" value="8" unit="1"/>            <!-- lateral modes kept per plane -->
+  <parameter name="A0" value="0.01" unit="m"/>         <!-- initial mode-1 deflection in x -->
+  <parameter name="V0" value="0" unit="m/s"/>          <!-- initial mode-1 velocity in y (whirl) -->
   <component id="bha" type="MultiSpanBha" section1_length="28" section1_outer_diameter="0.2032"
              section1_inner_diameter="0.0714" youngs_modulus="210e9" density="7850" mud_density="1200"
              stabilizer1_position="1" stabilizer2_position="10" stabilizer3_position="0"
-             bit_condition="0" top_condition="0" wob="WOB" elements_per_span="20" modes="8"
-             damping_ratio="0.02" planes="2" initial_amplitude="0.01">
+             bit_condition="0" top_condition="0" wob="WOB" elements_per_span="20" modes="NM"
+             damping_ratio="0.02" planes="2" torque="TQ" initial_amplitude="A0" initial_velocity_y="V0">
     <point name="s1" x="0.5"/>
     <point name="s2" x="5.5"/>
     <point name="s3" x="19"/>
@@ -26,6 +30,15 @@
   <connect from="bha.s2.x" to="wall2.x"/> <connect from="bha.s2.y" to="wall2.y"/>
   <connect from="bha.s3.x" to="wall3.x"/> <connect from="bha.s3.y" to="wall3.y"/>
   <connect from="unb.x" to="bha.s3.x"/> <connect from="unb.y" to="bha.s3.y"/>
+  <probe name="x1" component="bha" output="s1.x.displacement"/>
+  <probe name="y1" component="bha" output="s1.y.displacement"/>
+  <probe name="v1" component="bha" output="s1.x.velocity"/>
+  <probe name="x2" component="bha" output="s2.x.displacement"/>
+  <probe name="y2" component="bha" output="s2.y.displacement"/>
+  <probe name="v2" component="bha" output="s2.x.velocity"/>
+  <probe name="v3" component="bha" output="s3.x.velocity"/>
+  <probe name="r1" component="bha" output="s1.radial"/>
+  <probe name="F1" component="wall1" output="force"/>
   <probe name="x3" component="bha" output="s3.x.displacement"/>
   <probe name="y3" component="bha" output="s3.y.displacement"/>
   <probe name="r3" component="bha" output="s3.radial"/>
@@ -33,11 +46,21 @@
   <probe name="F3" component="wall3" output="force"/>
   <probe name="F2" component="wall2" output="force"/>
   <probe name="f1" component="bha" output="frequency1"/>
-  <probe name="f2" component="bha" output="frequency2"/>
-  <probe name="f3" component="bha" output="frequency3"/>
   <probe name="participation" component="bha" output="participation"/>
   <simulation t_end="20" dt_out="2e-3" integrator="rk-merson" accuracy="1e-7"/>
-  <plot name="orbit3" x="x3" y="y3" title="Orbit at mid-span 3 (19 m)" equal_aspect="true"/>
-  <plot name="radial" y="r2,r3" title="Radial deflection at mid-spans 2 and 3" hline="c"/>
-  <plot name="contact" y="F2,F3" title="Wall contact force"/>
+  <!-- nominal: 10 mm mode-1 deflection, no contact. whirl: 50 mm mode-1 deflection (49 mm at 19 m, inside the
+       54 mm clearance) + mode-1 y velocity 0.6 m/s (1.2 x the circular-whirl 2 pi f1 x 0.05 m): forward whirl
+       that grows out to the wall. -->
+  <case name="nominal"/>
+  <case name="whirl"><set name="A0" value="0.05"/><set name="V0" value="0.6"/></case>
+  <case name="whirl_1mode"><set name="A0" value="0.05"/><set name="V0" value="0.6"/><set name="NM" value="1"/></case>
+  <plot name="time_x" y="x1,x2,x3" title="Displacement x, span points" hline="c, -c"/>
+  <plot name="radial" y="r1,r2,r3" title="Radial deflection, span points" hline="c"/>
+  <plot name="orbit1" x="x1" y="y1" title="Orbit at span 1 (0.5 m)" equal_aspect="true"/>
+  <plot name="orbit2" x="x2" y="y2" title="Orbit at span 2 (5.5 m)" equal_aspect="true"/>
+  <plot name="orbit3" x="x3" y="y3" title="Orbit at span 3 (19 m)" equal_aspect="true"/>
+  <plot name="phase1" x="x1" y="v1" title="Phase x-plane, span 1"/>
+  <plot name="phase2" x="x2" y="v2" title="Phase x-plane, span 2"/>
+  <plot name="phase3" x="x3" y="v3" title="Phase x-plane, span 3" vline="c, -c"/>
+  <plot name="contact" y="F1,F2,F3" title="Wall contact force"/>
 </model>
