@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/mechanical_modes.h"
 #include "app/output.h"
 #include "components/component.h"
 #include "graph/dot.h"
@@ -74,7 +75,6 @@ std::vector<double> distinct_frequencies(const ModelArgs& a, const std::map<std:
 void write_campbell(const ModelArgs& a, const std::vector<int>& orders_in, double rpm_max, const std::string& prefix) {
   const std::vector<int> orders = orders_in.empty() ? std::vector<int>{1, 3} : orders_in;
   const int kmin = *std::min_element(orders.begin(), orders.end());
-  const int kmax = *std::max_element(orders.begin(), orders.end());
   const auto f0 = distinct_frequencies(a, {});
   if (f0.empty()) throw std::runtime_error("--campbell: the linearised model has no oscillatory mode");
   if (!(rpm_max > 0)) rpm_max = 10.0 * std::ceil(1.2 * 6.0 * f0[std::min<std::size_t>(2, f0.size() - 1)] / kmin);
@@ -182,7 +182,9 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
       Eigen::VectorXd x0(static_cast<Eigen::Index>(m.state_size()));
       m.initial_state(x0.data());
       const auto lin = linearize(m, 0.0, x0);
-      const auto modes = modes_from_matrix(lin.A);
+      const auto all_modes = modes_from_matrix(lin.A);
+      // One row per mechanical mode: a buckled mode's two real roots are one unstable row.
+      const auto modes = mechanical_modes(all_modes);
       const auto ks = orders->empty() ? std::vector<int>{} : parse_orders(*orders);
       std::ostringstream table;
       table << "mode,frequency_hz,damping_ratio,kind";
@@ -195,10 +197,11 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
       std::cout << "\n";
       int n = 0;
       std::size_t neutral = 0;
+      for (const auto& md : all_modes)
+        if (md.kind == ModeKind::Neutral) ++neutral;
       for (const auto& md : modes) {
         // Neutral (zero-eigenvalue) states carry no vibration: a contact spring inside its
         // clearance, a free rigid-body position. They are counted, not listed.
-        if (md.kind == ModeKind::Neutral) { ++neutral; continue; }
         ++n;
         table << n << "," << format_double(md.frequency_hz) << "," << format_double(md.damping_ratio) << "," << to_string(md.kind);
         std::cout << std::setw(5) << n << std::setw(16) << std::setprecision(6) << md.frequency_hz << std::setw(14)
