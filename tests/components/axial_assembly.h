@@ -1,0 +1,205 @@
+#pragma once
+// Shared by the axial component tests: assembles components the way the XML loader does, and
+// small integration helpers. Header-only, included by each axial test file.
+#include "components/axial_rod.h"
+#include "components/bit_rock.h"
+#include "components/component.h"
+#include "components/hoisting_spring.h"
+#include "components/shock_sub.h"
+#include "graph/compiled_model.h"
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <gtest/gtest.h>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace drillbond {
+namespace axial_testing {
+
+namespace dc = drillbond::components;
+constexpr double kPi = std::numbers::pi;
+
+[[maybe_unused]] inline LawPtr cst(double v) { return std::make_shared<ConstantLaw>(v); }
+[[maybe_unused]] inline LawPtr expr(const std::string& s) {
+  return std::make_shared<ExpressionLaw>(s, std::vector<std::string>{}, std::map<std::string, double>{});
+}
+
+// ---- test assembly helper (same in each axial component test) ----------------------------------
+// Builds components the way the XML loader does: create (validated), use_port for every connection,
+// pass initial displacements across connections, build, then one bond per connection.
+struct Assembly {
+  BondGraph g;
+  std::vector<std::pair<std::string, std::unique_ptr<dc::Component>>> comps;
+  struct Link { std::string from, to; };
+  std::vector<Link> links;
+
+  dc::Component& add(const std::string& type, const std::string& id, const std::map<std::string, double>& params) {
+    std::map<std::string, dc::RawParameter> raw;
+    for (const auto& [k, v] : params) raw[k] = dc::RawParameter{v, {}};
+    comps.emplace_back(id, dc::create_component(type, id, {}, raw, {}));
+    return *comps.back().second;
+  }
+  template <class T>
+  T& get(const std::string& id) {
+    for (auto& [i, c] : comps)
+      if (i == id) return dynamic_cast<T&>(*c);
+    throw std::runtime_error("no component " + id);
+  }
+  dc::Component* find(const std::string& id) {
+    for (auto& [i, c] : comps)
+      if (i == id) return c.get();
+    return nullptr;
+  }
+  // Test-made element (a mass, a source) on its own, or on a 1-junction `id` when `junction`.
+  void element(const std::string& id, ElementKind kind, LawPtr law, double x0 = 0.0) {
+    Element e;
+    e.id = id;
+    e.kind = kind;
+    e.law = std::move(law);
+    if (kind == ElementKind::C || kind == ElementKind::I) e.initial_state = {x0};
+    g.add_element(std::move(e));
+  }
+  // A point mass m [kg] on its own 1-junction `id` (element `id`.I).
+  void mass(const std::string& id, double m, double p0 = 0.0) {
+    element(id, ElementKind::One, nullptr);
+    element(id + ".I", ElementKind::I, std::make_shared<LinearLaw>(1.0 / m, true), p0);
+    g.add_bond(id, id + ".I");
+  }
+  void connect(const std::string& from, const std::string& to) { links.push_back({from, to}); }
+
+  std::unique_ptr<CompiledModel> compile(const std::vector<std::pair<std::string, std::string>>& probes = {},
+                                         bool audit = true) {
+    struct End { std::string element; dc::Component* comp = nullptr; std::string port; };
+    std::vector<std::pair<End, End>> ends;
+    auto resolve = [&](const std::string& name) {
+      End e;
+      const auto dot = name.find('.');
+      if (dot != std::string::npos)
+        if (auto* c = find(name.substr(0, dot))) {
+          e.comp = c;
+          e.port = name.substr(dot + 1);
+          e.element = c->use_port(e.port).element;
+          return e;
+        }
+      e.element = name;
+      return e;
+    };
+    for (const auto& l : links) ends.emplace_back(resolve(l.from), resolve(l.to));
+    for (auto& [a, b] : ends) {
+      if (a.comp && b.comp) {
+        if (auto u = a.comp->initial_displacement(a.port)) b.comp->set_peer_initial_displacement(b.port, *u);
+        if (auto u = b.comp->initial_displacement(b.port)) a.comp->set_peer_initial_displacement(a.port, *u);
+      }
+    }
+    for (auto& [id, c] : comps) c->build(g);
+    for (auto& [a, b] : ends) g.add_bond(a.element, b.element);
+    std::vector<ProbeSpec> specs;
+    for (const auto& [name, what] : probes) {
+      const auto dot = what.find('.');
+      ProbeSpec p;
+      p.name = name;
+      p.quantity = ProbeQuantity::Custom;
+      p.custom = find(what.substr(0, dot))->output(what.substr(dot + 1));
+      specs.push_back(std::move(p));
+    }
+    CompileOptions opt;
+    opt.energy_audit = audit;
+    return CompiledModel::compile(std::move(g), std::move(specs), opt);
+  }
+};
+
+// Fixed-step RK4 from x (in place) over [t0, t0 + steps*h], calling cb(t, x) after every step.
+template <class F>
+void rk4_run(OdeSystem& sys, std::vector<double>& x, double t0, double h, long steps, F&& cb) {
+  const std::size_t n = sys.state_size();
+  std::vector<double> k1(n), k2(n), k3(n), k4(n), tmp(n);
+  double t = t0;
+  for (long s = 0; s < steps; ++s) {
+    sys.derivatives(t, x.data(), k1.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k2.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k3.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
+    sys.derivatives(t + h, tmp.data(), k4.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    t = t0 + static_cast<double>(s + 1) * h;
+    cb(t, x);
+  }
+}
+
+[[maybe_unused]] std::vector<double> initial(const OdeSystem& sys) {
+  std::vector<double> x(sys.state_size());
+  sys.initial_state(x.data());
+  return x;
+}
+
+[[maybe_unused]] std::vector<double> outputs(CompiledModel& m, double t, const std::vector<double>& x) {
+  std::vector<double> y(m.probe_count());
+  m.sample_outputs(t, x.data(), y.data());
+  return y;
+}
+
+// Jacobian of the physical states (quadratures dropped), by the compiled model's superposition.
+[[maybe_unused]] Eigen::MatrixXd jacobian_of(CompiledModel& m) {
+  const std::size_t n = m.state_size(), np = m.physical_state_count();
+  std::vector<double> J(n * n), x(n, 0.0);
+  if (!m.analytic_jacobian(0.0, x.data(), J.data())) throw std::runtime_error("model is not linear");
+  Eigen::MatrixXd A(np, np);
+  for (std::size_t r = 0; r < np; ++r)
+    for (std::size_t c = 0; c < np; ++c) A(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = J[r * n + c];
+  return A;
+}
+
+// Undamped/damped natural frequencies [Hz] of the oscillatory eigenvalue pairs, ascending
+// (|Im lambda| / 2 pi of eigenvalues with Im > 0).
+// The matrix is balanced first (Osborne's diagonal similarity): stiffnesses ~1e10 N/m next to
+// inverse masses ~1e-3 1/kg make the unbalanced eigenproblem lose ~5 digits. Eigenvalues below
+// 1e-6 of the largest are the zero modes (rigid body, displacement sensor) and are dropped.
+[[maybe_unused]] std::vector<double> frequencies_hz(Eigen::MatrixXd A) {
+  const Eigen::Index n = A.rows();
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = A.col(i).norm() - std::fabs(A(i, i)), r = A.row(i).norm() - std::fabs(A(i, i));
+      if (c <= 0 || r <= 0) continue;
+      const double f = std::sqrt(r / c);
+      if (std::fabs(f - 1) < 1e-3) continue;
+      A.row(i) /= f;
+      A.col(i) *= f;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  std::vector<double> f;
+  double lmax = 0;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) lmax = std::max(lmax, std::abs(es.eigenvalues()[i]));
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const auto l = es.eigenvalues()[i];
+    if (l.imag() > 1e-6 * lmax) f.push_back(l.imag() / (2 * std::numbers::pi));
+  }
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+[[maybe_unused]] std::string error_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+
+}  // namespace axial_testing
+}  // namespace drillbond
