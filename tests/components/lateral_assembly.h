@@ -1,0 +1,153 @@
+#pragma once
+// Shared by the lateral component tests: assembles components the way the XML loader does.
+// Header-only, included by each lateral test file.
+#include "components/component.h"
+#include "components/contact_laws.h"
+#include "components/mass_imbalance.h"
+#include "components/modal_beam_span.h"
+#include "components/vibration_tool.h"
+#include "components/wellbore_contact.h"
+#include "graph/compiled_model.h"
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <gtest/gtest.h>
+#include <map>
+#include <numbers>
+
+namespace drillbond {
+namespace lateral_testing {
+
+// ---- test assembly: what the XML layer does, in C++ (create, use_port, initial displacement,
+// build, connection bonds, custom probes, compile) --------------------------------------------
+namespace dc = drillbond::components;
+
+struct Assembly {
+  struct Conn {
+    std::string from, to;  // "comp.port", or a raw element id in `graph` (no '.' lookup then)
+  };
+  std::vector<std::pair<std::string, std::unique_ptr<dc::Component>>> parts;
+  std::vector<Conn> conns;
+  std::vector<ProbeSpec> probes;
+  BondGraph graph;  // tests may add plain elements here before compile()
+
+  dc::Component& add(const std::string& type, const std::string& id, const std::map<std::string, double>& params,
+                     std::vector<dc::PointSpec> points = {}) {
+    std::map<std::string, dc::RawParameter> raw;
+    for (const auto& [k, v] : params) raw[k] = dc::RawParameter{v, {}};
+    parts.emplace_back(id, dc::create_component(type, id, {}, raw, std::move(points)));
+    return *parts.back().second;
+  }
+  template <class T>
+  T& get(const std::string& id) {
+    for (auto& [name, c] : parts)
+      if (name == id) return dynamic_cast<T&>(*c);
+    throw std::runtime_error("no component " + id);
+  }
+  void connect(const std::string& from, const std::string& to) { conns.push_back({from, to}); }
+  void probe(const std::string& name, const std::string& comp, const std::string& out) {
+    for (auto& [id, c] : parts)
+      if (id == comp) {
+        ProbeSpec p;
+        p.name = name;
+        p.quantity = ProbeQuantity::Custom;
+        p.custom = c->output(out);
+        probes.push_back(p);
+        return;
+      }
+    throw std::runtime_error("no component " + comp);
+  }
+  dc::Component* find(const std::string& id) {
+    for (auto& [name, c] : parts)
+      if (name == id) return c.get();
+    return nullptr;
+  }
+  std::unique_ptr<CompiledModel> compile(bool audit = true) {
+    struct End {
+      dc::Component* comp = nullptr;
+      std::string port;
+      dc::PortRef ref;
+    };
+    const auto resolve = [&](const std::string& s) {
+      End e;
+      const auto dot = s.find('.');
+      if (dot != std::string::npos) e.comp = find(s.substr(0, dot));
+      if (e.comp) {
+        e.port = s.substr(dot + 1);
+        e.ref = e.comp->use_port(e.port);
+      } else {
+        e.ref.element = s;
+      }
+      return e;
+    };
+    std::vector<std::pair<End, End>> ends;
+    for (const auto& c : conns) ends.emplace_back(resolve(c.from), resolve(c.to));
+    for (auto& [a, b] : ends) {
+      if (a.comp && b.comp && a.ref.has_displacement)
+        if (auto d = a.comp->initial_displacement(a.port)) b.comp->set_peer_initial_displacement(b.port, *d);
+      if (a.comp && b.comp && b.ref.has_displacement)
+        if (auto d = b.comp->initial_displacement(b.port)) a.comp->set_peer_initial_displacement(a.port, *d);
+    }
+    for (auto& [id, c] : parts) c->build(graph);
+    for (auto& [a, b] : ends) graph.add_bond(a.ref.element, b.ref.element);
+    CompileOptions o;
+    o.energy_audit = audit;
+    return CompiledModel::compile(std::move(graph), probes, o);
+  }
+};
+
+// Classical RK4 with fixed step h; calls sample(t, x) at t = 0 and every `every` steps.
+template <class F>
+std::vector<double> run_rk4(OdeSystem& sys, double t_end, long steps, long every, F&& sample) {
+  const std::size_t n = sys.state_size();
+  std::vector<double> x(n), k1(n), k2(n), k3(n), k4(n), tmp(n);
+  sys.initial_state(x.data());
+  const double h = t_end / static_cast<double>(steps);
+  sample(0.0, x.data());
+  for (long s = 0; s < steps; ++s) {
+    const double t = static_cast<double>(s) * h;
+    sys.derivatives(t, x.data(), k1.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k2.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+    sys.derivatives(t + 0.5 * h, tmp.data(), k3.data());
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
+    sys.derivatives(t + h, tmp.data(), k4.data());
+    for (std::size_t i = 0; i < n; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    if ((s + 1) % every == 0) sample(static_cast<double>(s + 1) * h, x.data());
+  }
+  return x;
+}
+
+[[maybe_unused]] std::vector<double> outputs_at(CompiledModel& m, double t, const double* x) {
+  std::vector<double> out(m.probe_count());
+  m.sample_outputs(t, x, out.data());
+  return out;
+}
+
+[[maybe_unused]] Element plain(const std::string& id, ElementKind kind, LawPtr law = nullptr, std::vector<double> x0 = {}) {
+  Element e;
+  e.id = id;
+  e.kind = kind;
+  e.law = std::move(law);
+  e.initial_state = std::move(x0);
+  return e;
+}
+
+[[maybe_unused]] bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+// -------------------------------------------------------------------------------------------------
+
+
+}  // namespace lateral_testing
+}  // namespace drillbond
