@@ -189,8 +189,8 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
       spec.probe_names.push_back(n);
     }
   }
-  // The simulation block with default parameters, so callers can show settings before a build.
-  spec.simulation = build(spec, {}).simulation;
+  // No build here: parsing stays linear in the include depth (a build per parse made nested
+  // includes exponential). build() evaluates the simulation settings with the final parameters.
   return spec;
 }
 

@@ -62,7 +62,6 @@ struct ModelSpec {
   std::vector<std::pair<std::string, Attribute>> parameters;  // in file order
   std::vector<CaseSpec> cases;
   std::vector<PlotSpec> plots;
-  SimulationSettings simulation;  // with the file's expressions evaluated at default parameters
   std::vector<std::string> probe_names;
 };
 
