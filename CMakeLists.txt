@@ -13,6 +13,15 @@ option(DRILLBOND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DRILLBOND_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DRILLBOND_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DRILLBOND_FUZZ "Build the libFuzzer target (needs clang)" OFF)
+# Unity builds compile each library as a few large translation units, so Eigen, Boost and CLI11 are
+# parsed a few times instead of once per file: the drillbond target builds in about half the time.
+option(DRILLBOND_UNITY_BUILD "Compile each target as a few combined translation units" ON)
+set(CMAKE_UNITY_BUILD ${DRILLBOND_UNITY_BUILD})
+if(DRILLBOND_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC takes the .cc files a unity unit #includes for headers and flags every anonymous-namespace
+  # type used in a class there (test fixtures, pimpl members); for sources that is not a problem.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-subobject-linkage>)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(DRILLBOND_SANITIZE)
@@ -24,6 +33,7 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(muparser REQUIRED)
+find_package(LAPACK REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(Simbody REQUIRED)
 find_package(SUNDIALS REQUIRED)
@@ -33,12 +43,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 # One library per stage; arrows point one way: graph <- components <- xml; graph <- sim; plot stands alone.
-add_subdirectory(graph)
-add_subdirectory(components)
-add_subdirectory(xml)
-add_subdirectory(sim)
-add_subdirectory(plot)
+# The order below only decides which compile Ninja starts first (it takes ready jobs in manifest
+# order): the largest translation units (app/, components/) and the CVODE bundle app/ waits for
+# (sim/) go first, so a 2-core build keeps both cores busy to the end.
 add_subdirectory(app)
+add_subdirectory(sim)
+add_subdirectory(components)
+add_subdirectory(graph)
+add_subdirectory(xml)
+add_subdirectory(plot)
 
 if(DRILLBOND_BUILD_TESTS)
   enable_testing()

@@ -8,12 +8,10 @@
 
 namespace drillbond::app {
 
-namespace {
 double now_seconds() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
-}  // namespace
 
 std::string format_double(double v) {
   char buf[32];

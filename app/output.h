@@ -31,5 +31,6 @@ class StreamingCsv {
 void write_file_atomic(const std::string& path, const std::string& text);
 
 std::string format_double(double v);  // shortest round-trip representation
+double now_seconds();                 // monotonic clock, for flush intervals and timings
 
 }  // namespace drillbond::app

@@ -71,11 +71,6 @@ const std::vector<std::string>& metric_functions() {
   return f;
 }
 
-double now_seconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 // The unit attribute of a top-level <parameter name="...">, or "".
 std::string parameter_unit(const xml::ModelSpec& spec, const std::string& name) {
   for (const auto& c : spec.root.children) {

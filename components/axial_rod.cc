@@ -9,25 +9,6 @@ namespace drillbond::components {
 
 namespace {
 
-Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
-                     LawPtr law = nullptr) {
-  Element e;
-  e.id = id;
-  e.kind = kind;
-  e.law = std::move(law);
-  e.where = where;
-  e.origin = origin;
-  if (kind == ElementKind::C || kind == ElementKind::I) e.initial_state = {0.0};
-  return e;
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 // Parses a non-negative integer occupying all of `s`.
 std::optional<std::size_t> parse_index(const std::string& s) {
   if (s.empty() || s.size() > 9) return std::nullopt;
@@ -47,7 +28,7 @@ AxialRod::AxialRod(const ComponentArgs& args) : Component(args.id, args.where) {
   rho_ = args.get("density");
   const double od = args.get("outer_diameter"), id_ = args.get("inner_diameter");
   if (id_ >= od)
-    fail("inner_diameter = " + num(id_) + " m must be smaller than outer_diameter = " + num(od) +
+    fail("inner_diameter = " + format_number(id_) + " m must be smaller than outer_diameter = " + format_number(od) +
          " m (the cross-section would have no area)");
   A_ = std::numbers::pi * (od * od - id_ * id_) / 4.0;
   n_ = static_cast<std::size_t>(args.get("segments"));
@@ -186,9 +167,9 @@ std::shared_ptr<OutputFunction> AxialRod::output(const std::string& name) const 
 
 std::vector<std::string> AxialRod::notes() const {
   const double c = wave_speed();
-  return {"AxialRod '" + id() + "': wave speed " + num(c) + " m/s, mass " + num(total_mass()) + " kg; fixed-free f1 = " +
-          num(c / (4 * L_)) + " Hz, free-free f1 = " + num(c / (2 * L_)) + " Hz; " + std::to_string(n_) +
-          " segments resolve modes well below about " + num(static_cast<double>(n_) * c / (2 * L_) / 4) + " Hz"};
+  return {"AxialRod '" + id() + "': wave speed " + format_number(c) + " m/s, mass " + format_number(total_mass()) + " kg; fixed-free f1 = " +
+          format_number(c / (4 * L_)) + " Hz, free-free f1 = " + format_number(c / (2 * L_)) + " Hz; " + std::to_string(n_) +
+          " segments resolve modes well below about " + format_number(static_cast<double>(n_) * c / (2 * L_) / 4) + " Hz"};
 }
 
 void register_axial_rod() {

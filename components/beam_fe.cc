@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "graph/eigenvalues.h"
+
 namespace drillbond::components::fe {
 
 namespace {
@@ -203,17 +205,16 @@ BeamModes solve_beam(const BeamModel& model, std::size_t modes) {
       Kr(i, j) = out.K_(freed[static_cast<std::size_t>(i)], freed[static_cast<std::size_t>(j)]);
       Mr(i, j) = out.M_(freed[static_cast<std::size_t>(i)], freed[static_cast<std::size_t>(j)]);
     }
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kr, Mr);
-  if (es.info() != Eigen::Success) throw std::invalid_argument("beam eigen-solver failed (mass matrix not positive definite?)");
+  const SymmetricDefiniteEigen es = symmetric_definite_eigen(Kr, Mr, "beam eigen-solver");
   const Eigen::Index keep = (modes == 0 || static_cast<Eigen::Index>(modes) > nf) ? nf : static_cast<Eigen::Index>(modes);
-  out.omega2_ = es.eigenvalues().head(keep);
+  out.omega2_ = es.values.head(keep);
   out.full_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nd), keep);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nd));
   for (std::size_t i = 0; i < nn; ++i) r(static_cast<Eigen::Index>(2 * i)) = 1.0;
   const Eigen::VectorXd Mr_full = out.M_ * r;
   for (Eigen::Index k = 0; k < keep; ++k) {
     Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nd));
-    for (Eigen::Index i = 0; i < nf; ++i) v(freed[static_cast<std::size_t>(i)]) = es.eigenvectors()(i, k);
+    for (Eigen::Index i = 0; i < nf; ++i) v(freed[static_cast<std::size_t>(i)]) = es.vectors(i, k);
     // Scale: max |w| over the nodes = 1 and positive there.
     Eigen::Index at = 0;
     double big = 0;
@@ -272,8 +273,7 @@ Eigen::VectorXcd coupled_omega_squared(const BeamModes& beam, double T) {
   Li.topLeftCorner(nf, nf) = Linv;
   Li.bottomRightCorner(nf, nf) = Linv;
   const Eigen::MatrixXd H = Li * K * Li.transpose();
-  Eigen::EigenSolver<Eigen::MatrixXd> es(H, false);
-  Eigen::VectorXcd ev = es.eigenvalues();
+  Eigen::VectorXcd ev = general_eigenvalues(H, "coupled beam modes");
   std::sort(ev.data(), ev.data() + ev.size(), [](const std::complex<double>& a, const std::complex<double>& b) {
     return a.real() < b.real() || (a.real() == b.real() && a.imag() < b.imag());
   });

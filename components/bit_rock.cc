@@ -10,24 +10,6 @@ namespace drillbond::components {
 
 namespace {
 
-Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
-                     LawPtr law = nullptr) {
-  Element e;
-  e.id = id;
-  e.kind = kind;
-  e.law = std::move(law);
-  e.where = where;
-  e.origin = origin;
-  return e;
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 // Sf law: the flow delivered into the contact 0-junction, -s'(t) = -s0 w cos(w t).
 class ProfileRateLaw final : public Law {
  public:
@@ -97,7 +79,7 @@ void RockSpringLaw::event_functions(const double* in, double* g, const LawContex
 
 std::string RockSpringLaw::describe(const std::vector<std::string>& n) const {
   const std::string x = n.empty() ? "delta" : n[0];
-  return "pos(" + num(wob_) + " + " + num(k_) + "*" + x + ") - " + num(wob_);
+  return "pos(" + format_number(wob_) + " + " + format_number(k_) + "*" + x + ") - " + format_number(wob_);
 }
 
 RockDamperLaw::RockDamperLaw(std::string delta_state, double wob, double stiffness, double damping)
@@ -123,8 +105,8 @@ void RockDamperLaw::bind(const StateResolver& states) {
 
 std::string RockDamperLaw::describe(const std::vector<std::string>& n) const {
   const std::string f = n.empty() ? "f" : n[0];
-  const std::string fs = num(wob_) + " + " + num(k_) + "*" + state_name_;
-  return "(" + fs + " > 0 ? max(" + num(c_) + "*" + f + ", -(" + fs + ")) : 0)";
+  const std::string fs = format_number(wob_) + " + " + format_number(k_) + "*" + state_name_;
+  return "(" + fs + " > 0 ? max(" + format_number(c_) + "*" + f + ", -(" + fs + ")) : 0)";
 }
 
 // ---- component --------------------------------------------------------------------------------

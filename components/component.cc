@@ -27,12 +27,6 @@ std::string join(const std::vector<std::string>& v) {
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
 }
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 }  // namespace
 
 void Component::fail(const std::string& message) const { throw ModelError(where_, "component '" + id_ + "': " + message); }
@@ -102,13 +96,13 @@ std::unique_ptr<Component> create_component(const std::string& type, const std::
     else if (p.default_value) v = *p.default_value;
     else throw ModelError(where, "component '" + id + "' (" + type + "): missing required parameter '" + p.name + "' [" + p.unit + "]: " + p.description);
     const auto bad = [&](const std::string& rule) {
-      throw ModelError(loc, "component '" + id + "' (" + type + "): parameter '" + p.name + "' = " + num(v) + " " + rule);
+      throw ModelError(loc, "component '" + id + "' (" + type + "): parameter '" + p.name + "' = " + format_number(v) + " " + rule);
     };
     if (!std::isfinite(v)) bad("is not finite");
     if (p.integer && v != std::floor(v)) bad("must be a whole number");
     const std::string unit = p.unit == "1" ? std::string() : " " + p.unit;
-    if (v < p.min || (p.min_exclusive && v == p.min)) bad(std::string("must be ") + (p.min_exclusive ? "> " : ">= ") + num(p.min) + unit);
-    if (v > p.max) bad("must be <= " + num(p.max) + unit);
+    if (v < p.min || (p.min_exclusive && v == p.min)) bad(std::string("must be ") + (p.min_exclusive ? "> " : ">= ") + format_number(p.min) + unit);
+    if (v > p.max) bad("must be <= " + format_number(p.max) + unit);
     args.values[p.name] = v;
   }
   if (!info.accepts_points && !points.empty())
@@ -128,9 +122,9 @@ std::string describe_component(const ComponentInfo& info) {
   for (const auto& p : info.parameters) w = std::max(w, p.name.size());
   for (const auto& p : info.parameters) {
     os << "  " << p.name << std::string(w - p.name.size() + 2, ' ') << "[" << p.unit << "]  ";
-    os << (p.default_value ? "default " + num(*p.default_value) : std::string("required"));
-    os << ", range " << (p.min_exclusive ? "(" : "[") << (p.min <= -1e299 ? "-inf" : num(p.min)) << ", "
-       << (p.max >= 1e299 ? "inf" : num(p.max)) << "]" << (p.integer ? ", integer" : "") << "\n      " << p.description << "\n";
+    os << (p.default_value ? "default " + format_number(*p.default_value) : std::string("required"));
+    os << ", range " << (p.min_exclusive ? "(" : "[") << (p.min <= -1e299 ? "-inf" : format_number(p.min)) << ", "
+       << (p.max >= 1e299 ? "inf" : format_number(p.max)) << "]" << (p.integer ? ", integer" : "") << "\n      " << p.description << "\n";
   }
   os << "\nPorts:\n";
   for (const auto& p : info.ports) os << "  " << p.name << ": " << p.description << "\n";
@@ -138,6 +132,24 @@ std::string describe_component(const ComponentInfo& info) {
   os << "\nOutputs:\n";
   for (const auto& o : info.outputs) os << "  " << o.name << " [" << o.unit << "]: " << o.description << "\n";
   return os.str();
+}
+
+std::string format_number(double v, int precision) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
+                     LawPtr law) {
+  Element e;
+  e.id = id;
+  e.kind = kind;
+  e.law = std::move(law);
+  e.where = where;
+  e.origin = origin;
+  return e;
 }
 
 void LinearStateOutput::bind(const ModelLayout& layout) {

@@ -121,6 +121,13 @@ std::unique_ptr<Component> create_component(const std::string& type, const std::
 // The parameter table of one type as text (for `drillbond components TYPE`).
 std::string describe_component(const ComponentInfo& info);
 
+// Helpers shared by components' build() and descriptions.
+// A number as text for messages and equation listings (6 significant digits unless asked).
+std::string format_number(double v, int precision = 6);
+// One element of a component's fragment; storage elements start at zero state.
+Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
+                     LawPtr law = nullptr);
+
 // Output helpers shared by components: a linear combination of states, and a function of states.
 class LinearStateOutput final : public OutputFunction {
  public:

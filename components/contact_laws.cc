@@ -1,5 +1,7 @@
 #include "components/contact_laws.h"
 
+#include "components/component.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -7,12 +9,6 @@
 namespace drillbond::components {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 double sgn(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 // d^e for d > 0; exact for the common exponents, so that e = 1 is a linear spring bit for bit.
 double power(double d, double e) {
@@ -50,7 +46,7 @@ void HertzContactLaw::event_functions(const double* in, double* g, const LawCont
 
 std::string HertzContactLaw::describe(const std::vector<std::string>& names) const {
   const std::string q = names.empty() ? "q" : names[0];
-  return num(K_) + " * pos(|" + q + "| - " + num(c_) + ")^" + num(e_) + " * sign(" + q + ")";
+  return format_number(K_) + " * pos(|" + q + "| - " + format_number(c_) + ")^" + format_number(e_) + " * sign(" + q + ")";
 }
 
 HuntCrossleyDamperLaw::HuntCrossleyDamperLaw(std::string displacement_state, double clearance, double stiffness,
@@ -83,8 +79,8 @@ void HuntCrossleyDamperLaw::evaluate(const double* in, double* out, const LawCon
 std::string HuntCrossleyDamperLaw::describe(const std::vector<std::string>& names) const {
   const std::string f = names.empty() ? "f" : names[0];
   const std::string w = state_name_;
-  const std::string Kd = num(K_) + " * pos(|" + w + "| - " + num(c_) + ")^" + num(e_);
-  return num(lambda_) + " * " + Kd + " * " + f + ", limited to >= -" + Kd + " * sign(" + w +
+  const std::string Kd = format_number(K_) + " * pos(|" + w + "| - " + format_number(c_) + ")^" + format_number(e_);
+  return format_number(lambda_) + " * " + Kd + " * " + f + ", limited to >= -" + Kd + " * sign(" + w +
          ") along sign(" + w + ") (never pulls)";
 }
 

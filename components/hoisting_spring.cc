@@ -6,17 +6,6 @@ namespace drillbond::components {
 
 namespace {
 
-Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
-                     LawPtr law = nullptr) {
-  Element e;
-  e.id = id;
-  e.kind = kind;
-  e.law = std::move(law);
-  e.where = where;
-  e.origin = origin;
-  return e;
-}
-
 // Sum of the efforts on the bonds of the listed elements (spring + damper force).
 class EffortSumOutput final : public OutputFunction {
  public:

@@ -7,13 +7,6 @@
 namespace drillbond::components {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 // Power leaving the source into what it is connected to: -inward * e * f (positive = delivered).
 class DeliveredPower final : public OutputFunction {
  public:
@@ -37,7 +30,7 @@ void CosineForceLaw::evaluate(const double*, double* out, const LawContext& ctx)
 }
 
 std::string CosineForceLaw::describe(const std::vector<std::string>&) const {
-  return num(a_) + " * cos(" + num(w_) + " * t + " + num(phi_) + ")";
+  return format_number(a_) + " * cos(" + format_number(w_) + " * t + " + format_number(phi_) + ")";
 }
 
 MassImbalance::MassImbalance(const ComponentArgs& a)

@@ -10,13 +10,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string num(double v, int precision = 6) {
-  std::ostringstream os;
-  os.precision(precision);
-  os << v;
-  return os.str();
-}
-std::string kilonewtons(double newtons) { return num(newtons / 1e3, 4) + " kN"; }
+std::string kilonewtons(double newtons) { return format_number(newtons / 1e3, 4) + " kN"; }
 
 std::string list(const std::vector<std::size_t>& v) {
   std::string s;
@@ -54,7 +48,7 @@ ModalBeamSpan::ModalBeamSpan(const ComponentArgs& a) : Component(a.id, a.where) 
   const double rho = a.get("density");
   const double Do = a.get("outer_diameter"), Di = a.get("inner_diameter");
   if (Di >= Do)
-    fail("inner_diameter = " + num(Di) + " m must be smaller than outer_diameter = " + num(Do) + " m");
+    fail("inner_diameter = " + format_number(Di) + " m must be smaller than outer_diameter = " + format_number(Do) + " m");
   P_ = a.get("axial_load");
   n_modes_ = static_cast<std::size_t>(a.get("modes"));
   const double zeta = a.get("damping_ratio"), c_mud = a.get("mud_damping");
@@ -90,7 +84,7 @@ ModalBeamSpan::ModalBeamSpan(const ComponentArgs& a) : Component(a.id, a.where) 
     const SourceLocation& loc = p.where.known() ? p.where : where();
     const std::string who = "component '" + id() + "': point '" + p.name + "'";
     if (!(p.x > 0.0 && p.x < L_))
-      throw ModelError(loc, who + " at x = " + num(p.x) + " m is outside the span: x must be in (0, " + num(L_) +
+      throw ModelError(loc, who + " at x = " + format_number(p.x) + " m is outside the span: x must be in (0, " + format_number(L_) +
                                 ") m, measured from the span's lower end (the ends are pinned and do not move)");
     if (p.name.empty() || p.name.find('.') != std::string::npos || numbered(p.name, "mode"))
       throw ModelError(loc, who + ": a point name must be non-empty, contain no '.', and not be 'mode<n>'");
@@ -249,7 +243,7 @@ std::vector<std::string> ModalBeamSpan::notes() const {
     for (std::size_t n = 1; n <= n_modes_; ++n)
       if (shape(n, p.x) == 0.0) nodes.push_back(n);
     if (!nodes.empty())
-      out.push_back("point '" + p.name + "' at x = " + num(p.x) + " m is a node of mode" + (nodes.size() > 1 ? "s " : " ") +
+      out.push_back("point '" + p.name + "' at x = " + format_number(p.x) + " m is a node of mode" + (nodes.size() > 1 ? "s " : " ") +
                     list(nodes) + ": a force there does not excite " + (nodes.size() > 1 ? "them" : "it") +
                     " and the point does not see " + (nodes.size() > 1 ? "their" : "its") + " motion");
   }

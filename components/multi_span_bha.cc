@@ -13,13 +13,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr std::size_t kMaxSections = 4, kMaxStabilizers = 4;
 
-std::string num(double v, int precision = 6) {
-  std::ostringstream os;
-  os.precision(precision);
-  os << v;
-  return os.str();
-}
-
 class ConstantOutput final : public OutputFunction {
  public:
   explicit ConstantOutput(double v) : v_(v) {}
@@ -78,7 +71,7 @@ class StateLinearSourceLaw final : public Law {
   }
   std::string describe(const std::vector<std::string>&) const override {
     std::string d;
-    for (std::size_t k = 0; k < names_.size(); ++k) d += (k ? " + " : "") + num(coefs_[k]) + "*" + names_[k];
+    for (std::size_t k = 0; k < names_.size(); ++k) d += (k ? " + " : "") + format_number(coefs_[k]) + "*" + names_[k];
     return d.empty() ? "0" : d;
   }
 
@@ -136,12 +129,12 @@ std::vector<fe::BeamSection> read_sections(const ComponentArgs& a) {
       continue;
     }
     if (ended)
-      throw ModelError(a.where, who(a) + p + "length = " + num(L) + " m but an earlier section has length 0: sections are "
+      throw ModelError(a.where, who(a) + p + "length = " + format_number(L) + " m but an earlier section has length 0: sections are "
                                            "numbered from the bit upward without gaps");
-    if (!(Do > 0)) throw ModelError(a.where, who(a) + p + "outer_diameter must be > 0 for a section of length " + num(L) + " m");
+    if (!(Do > 0)) throw ModelError(a.where, who(a) + p + "outer_diameter must be > 0 for a section of length " + format_number(L) + " m");
     if (Di >= Do)
-      throw ModelError(a.where, who(a) + p + "inner_diameter = " + num(Di) + " m must be smaller than " + p +
-                                    "outer_diameter = " + num(Do) + " m");
+      throw ModelError(a.where, who(a) + p + "inner_diameter = " + format_number(Di) + " m must be smaller than " + p +
+                                    "outer_diameter = " + format_number(Do) + " m");
     out.push_back(fe::tube_section(L, E, rho, Do, Di, rho_m, Ca));
   }
   if (out.empty()) throw ModelError(a.where, who(a) + "section1_length must be > 0");
@@ -162,15 +155,15 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
     const std::string name = "stabilizer" + std::to_string(k) + "_position";
     const double s = a.get(name);
     if (s == 0) continue;
-    if (!(s > 0 && s < L)) fail(name + " = " + num(s) + " m is not inside the BHA (0, " + num(L) + ") m (0 = unused)");
+    if (!(s > 0 && s < L)) fail(name + " = " + format_number(s) + " m is not inside the BHA (0, " + format_number(L) + ") m (0 = unused)");
     for (double o : stabilizers_)
-      if (std::fabs(o - s) < 1e-9 * L) fail(name + " = " + num(s) + " m duplicates another stabilizer");
+      if (std::fabs(o - s) < 1e-9 * L) fail(name + " = " + format_number(s) + " m duplicates another stabilizer");
     stabilizers_.push_back(s);
   }
   std::sort(stabilizers_.begin(), stabilizers_.end());
   torque_ = a.get("torque");
   if (torque_ != 0.0 && a.get("planes") != 2.0)
-    fail("torque = " + num(torque_) + " N*m couples the two lateral planes: it needs planes = 2");
+    fail("torque = " + format_number(torque_) + " N*m couples the two lateral planes: it needs planes = 2");
   n_modes_ = static_cast<std::size_t>(a.get("modes"));
   planes_ = static_cast<std::size_t>(a.get("planes"));
   initial_mode_ = static_cast<std::size_t>(a.get("initial_mode"));
@@ -224,7 +217,7 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
     const SourceLocation& loc = p.where.known() ? p.where : where();
     const std::string w = "component '" + id() + "': point '" + p.name + "'";
     if (!(p.x >= 0.0 && p.x <= L))
-      throw ModelError(loc, w + " at x = " + num(p.x) + " m is outside the BHA [0, " + num(L) + "] m (x from the bit)");
+      throw ModelError(loc, w + " at x = " + format_number(p.x) + " m is outside the BHA [0, " + format_number(L) + "] m (x from the bit)");
     if (p.name.empty() || p.name.find('.') != std::string::npos || numbered(p.name, "mode") || numbered(p.name, "frequency"))
       throw ModelError(loc, w + ": a point name must be non-empty, contain no '.', and not be 'mode<n>'");
     points_.push_back({p.name, p.x, {false, false}});
@@ -417,11 +410,11 @@ std::vector<std::string> MultiSpanBha::notes() const {
   std::vector<std::string> out;
   std::string f = "lateral modes (FE, " + std::to_string(beam_.element_count()) + " elements):";
   for (std::size_t n = 1; n <= n_modes_; ++n)
-    f += (n > 1 ? "," : "") + std::string(" f") + std::to_string(n) + " = " + num(frequency(n), 4) + " Hz";
-  f += "; effective-mass participation of the retained modes " + num(100 * participation(), 4) + " %";
+    f += (n > 1 ? "," : "") + std::string(" f") + std::to_string(n) + " = " + format_number(frequency(n), 4) + " Hz";
+  f += "; effective-mass participation of the retained modes " + format_number(100 * participation(), 4) + " %";
   out.push_back(f);
   if (participation() < 0.9)
-    out.push_back("the " + std::to_string(n_modes_) + " retained modes carry only " + num(100 * participation(), 3) +
+    out.push_back("the " + std::to_string(n_modes_) + " retained modes carry only " + format_number(100 * participation(), 3) +
                   " % of the lateral mass (< 90 %): raise 'modes' for forced response at the points");
   std::vector<std::size_t> unstable;
   for (std::size_t n = 1; n <= n_modes_; ++n)
@@ -433,11 +426,11 @@ std::vector<std::string> MultiSpanBha::notes() const {
     out.push_back(s + " has negative modal stiffness: the effective axial compression buckles the BHA (contacts bound it)");
   }
   if (const double np = profile_.neutral_point(); include_weight_ && np > 0 && np < length())
-    out.push_back("neutral point of the effective axial force at " + num(np, 4) + " m from the bit, inside the BHA");
+    out.push_back("neutral point of the effective axial force at " + format_number(np, 4) + " m from the bit, inside the BHA");
   for (const auto& p : points_)
     for (std::size_t n = 1; n <= n_modes_; ++n)
       if (shape(n, p.x) == 0.0) {
-        out.push_back("point '" + p.name + "' at x = " + num(p.x) + " m is a node of mode " + std::to_string(n));
+        out.push_back("point '" + p.name + "' at x = " + format_number(p.x) + " m is a node of mode " + std::to_string(n));
         break;
       }
   return out;

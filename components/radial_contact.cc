@@ -7,15 +7,6 @@
 
 namespace drillbond::components {
 
-namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-}  // namespace
-
 RadialContactLaw::RadialContactLaw(double c, double K, double e) : Law(2, 2), c_(c), K_(K), e_(e) {}
 
 double RadialContactLaw::force(double r) const {
@@ -47,7 +38,7 @@ void RadialContactLaw::event_functions(const double* in, double* g, const LawCon
 std::string RadialContactLaw::describe(const std::vector<std::string>& n) const {
   const std::string x = n.size() > 0 ? n[0] : "x", y = n.size() > 1 ? n[1] : "y";
   const std::string r = "hypot(" + x + ", " + y + ")";
-  return num(K_) + " * pos(" + r + " - " + num(c_) + ")^" + num(e_) + " * (" + x + ", " + y + ") / " + r;
+  return format_number(K_) + " * pos(" + r + " - " + format_number(c_) + ")^" + format_number(e_) + " * (" + x + ", " + y + ") / " + r;
 }
 
 RadialFrictionLaw::RadialFrictionLaw(std::string field_id, double c, double K, double e, double mu, double rc, double omega,
@@ -80,7 +71,7 @@ void RadialFrictionLaw::evaluate(const double* in, double* out, const LawContext
 
 std::string RadialFrictionLaw::describe(const std::vector<std::string>& n) const {
   const std::string fx = n.size() > 0 ? n[0] : "f1", fy = n.size() > 1 ? n[1] : "f2";
-  return num(mu_) + " * F_n(" + field_ + ") * tanh((" + num(rc_ * omega_) + " + t.(" + fx + ", " + fy + ")) / " + num(vreg_) +
+  return format_number(mu_) + " * F_n(" + field_ + ") * tanh((" + format_number(rc_ * omega_) + " + t.(" + fx + ", " + fy + ")) / " + format_number(vreg_) +
          ") * t, t = (-y, x)/r";
 }
 
@@ -198,7 +189,7 @@ std::shared_ptr<OutputFunction> RadialContact::output(const std::string& name) c
 std::vector<std::string> RadialContact::notes() const {
   std::vector<std::string> out;
   const double r0 = std::hypot(x0_, y0_);
-  if (r0 > c_) out.push_back("starts in contact: initial radial deflection " + num(r0) + " m exceeds the clearance " + num(c_) + " m");
+  if (r0 > c_) out.push_back("starts in contact: initial radial deflection " + format_number(r0) + " m exceeds the clearance " + format_number(c_) + " m");
   if (mu_ > 0 && omega_ != 0 && rc_ == 0)
     out.push_back("friction with rpm != 0 but collar_radius = 0: the collar's surface speed is ignored");
   return out;

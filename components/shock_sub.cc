@@ -6,17 +6,6 @@ namespace drillbond::components {
 
 namespace {
 
-Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
-                     LawPtr law = nullptr) {
-  Element e;
-  e.id = id;
-  e.kind = kind;
-  e.law = std::move(law);
-  e.where = where;
-  e.origin = origin;
-  return e;
-}
-
 // force = e(spring) + e(damper): the common effort of the 0-junction, compression positive.
 class ForceOutput final : public OutputFunction {
  public:

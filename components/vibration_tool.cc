@@ -7,13 +7,6 @@
 namespace drillbond::components {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 // Power leaving the source into what it is connected to: -inward * e * f (positive = delivered).
 class DeliveredPower final : public OutputFunction {
  public:
@@ -37,8 +30,8 @@ void SineForceLaw::evaluate(const double*, double* out, const LawContext& ctx) c
 }
 
 std::string SineForceLaw::describe(const std::vector<std::string>&) const {
-  std::string s = num(a_) + " * sin(" + num(w_) + " * t + " + num(phi_) + ")";
-  if (mean_ != 0.0) s = num(mean_) + " + " + s;
+  std::string s = format_number(a_) + " * sin(" + format_number(w_) + " * t + " + format_number(phi_) + ")";
+  if (mean_ != 0.0) s = format_number(mean_) + " + " + s;
   return s;
 }
 

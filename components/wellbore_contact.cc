@@ -9,13 +9,6 @@ namespace drillbond::components {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 // force = e_spring + e_damper: the total contact effort at the port (the wall's reaction), with
 // the sign of w while in contact.
 class ContactForceOutput final : public OutputFunction {
@@ -132,8 +125,8 @@ std::shared_ptr<OutputFunction> WellboreContact::output(const std::string& name)
 std::vector<std::string> WellboreContact::notes() const {
   std::vector<std::string> out;
   if (std::fabs(w0_) > c_)
-    out.push_back("starts in contact: initial displacement " + num(w0_) + " m exceeds the clearance " + num(c_) +
-                  " m (penetration " + num(std::fabs(w0_) - c_) + " m)");
+    out.push_back("starts in contact: initial displacement " + format_number(w0_) + " m exceeds the clearance " + format_number(c_) +
+                  " m (penetration " + format_number(std::fabs(w0_) - c_) + " m)");
   return out;
 }
 

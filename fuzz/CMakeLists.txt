@@ -3,7 +3,6 @@
 #       -DDRILLBOND_BUILD_TESTS=OFF -DDRILLBOND_BUILD_BENCH=OFF
 #   cmake --build build-fuzz --target drillbond_model_fuzzer
 #   fuzz/run.sh build-fuzz 60
-# (Paths use CMAKE_CURRENT_LIST_DIR so fuzz/standalone.cmake can include() this file.)
 # The loader libraries are instrumented too (coverage feedback + ASan), so this build dir is for
 # fuzzing only. UBSan is left out here to keep CI's fuzz build short (Eigen under UBSan dominated
 # it); the ASan+UBSan test-suite build covers the same code with UBSan.

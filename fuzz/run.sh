@@ -9,12 +9,12 @@ seconds=${2:-60}
 src=$(cd "$(dirname "$0")/.." && pwd)
 if [ ! -f "$build/CMakeCache.txt" ]; then
   # -O1 -gline-tables-only (the OSS-Fuzz default): symbolised stacks, and a much faster build than
-  # -O2 -g (components/beam_fe.cc, Eigen's eigen-solver under ASan/UBSan, is the critical path).
-  CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S "$src" -B "$build" -DDRILLBOND_FUZZ=ON \
+  # -O2 -g.
+  gen=""; command -v ninja > /dev/null && gen="-GNinja"
+  CC=${CC:-clang} CXX=${CXX:-clang++} cmake $gen -S "$src" -B "$build" -DDRILLBOND_FUZZ=ON \
     -DDRILLBOND_BUILD_TESTS=OFF -DDRILLBOND_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-    -DCMAKE_PROJECT_INCLUDE="$src/fuzz/standalone.cmake"
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG"
 fi
 # Only the fuzzer and what it links (graph, components, xml: ~26 files); no sim/app/plot.
 start=$(date +%s)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs drillbond's build dependencies from Debian 12 packages (needs root or sudo).
 set -euo pipefail
-PKGS="build-essential cmake pkg-config clang libclang-rt-14-dev libeigen3-dev libsimbody-dev libboost-graph-dev
+PKGS="build-essential cmake pkg-config clang libclang-rt-14-dev libeigen3-dev liblapack-dev ninja-build libsimbody-dev libboost-graph-dev
   libboost-dev libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev libmuparser-dev libcli11-dev libplplot-dev
   plplot-driver-cairo libsundials-dev graphviz"
 missing=""

@@ -2,7 +2,10 @@
 # The main job: builds drillbond and runs the single-span contact study (both WOB cases, plots).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DDRILLBOND_BUILD_TESTS=OFF -DDRILLBOND_BUILD_BENCH=OFF > /dev/null
+source scripts/configure.sh
+start=$(date +%s)
+configure_build build -DDRILLBOND_BUILD_TESTS=OFF -DDRILLBOND_BUILD_BENCH=OFF
 cmake --build build -j"$(nproc)" --target drillbond
 ./build/app/drillbond simulate models/single_span_contact.xml -o results/single_span_contact
-echo "CSV and plots are in results/single_span_contact/ (one folder per case, overlays at the top)"
+echo "CSV and plots are in results/single_span_contact/ (one folder per case, overlays at the top);" \
+     "built and run in $(( $(date +%s) - start )) s"

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
+#include "graph/eigenvalues.h"
 
 namespace drillbond {
 
@@ -72,9 +72,7 @@ std::vector<Mode> modes_from_matrix(const Eigen::MatrixXd& A, double relative_to
   // eigenvalue (free rigid-body mode: Jordan block) is computed as +-O(sqrt(eps*|A|)).
   const double tol_zero = std::max(tol, 10 * std::sqrt(eps * scale));
 
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A, /*computeEigenvectors=*/false);
-  if (es.info() != Eigen::Success) throw std::runtime_error("modes_from_matrix: eigenvalue computation failed");
-  const Eigen::VectorXcd ev = es.eigenvalues();
+  const Eigen::VectorXcd ev = general_eigenvalues(A, "modes_from_matrix");
 
   std::vector<double> reals;
   for (Eigen::Index i = 0; i < ev.size(); ++i) {

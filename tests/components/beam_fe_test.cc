@@ -102,7 +102,9 @@ TEST(BeamFe, CantileverAndPinnedFree) {
   EXPECT_NEAR(cf.frequency_hz(0), w_hz(1.87510, L), 1e-5 * w_hz(1.87510, L));
   EXPECT_NEAR(cf.frequency_hz(1), w_hz(4.69409, L), 1e-4 * w_hz(4.69409, L));
   const auto pf = fe::solve_beam(span(L, 20, fe::EndCondition::Pinned, fe::EndCondition::Free), 2);
-  EXPECT_NEAR(pf.frequency_hz(0), 0.0, 1e-5 * w_hz(3.92660, L));  // rigid rotation about the pin
+  // Rigid rotation about the pin: omega^2 is zero up to rounding, eps times the largest FE eigenvalue,
+  // which puts its "frequency" near 2e-5 Hz here (1.2e-5 of the first elastic one).
+  EXPECT_NEAR(pf.frequency_hz(0), 0.0, 1e-4 * w_hz(3.92660, L));
   EXPECT_NEAR(pf.shape(0, L / 2), 0.5, 1e-9);
   EXPECT_NEAR(pf.frequency_hz(1), w_hz(3.92660, L), 1e-4 * w_hz(3.92660, L));
 }

@@ -18,7 +18,7 @@ using namespace drillbond::plot;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();  // a gap in a series
 
 // Colours the renderer assigns to series 0, 1, 2 (Okabe–Ito) and to reference lines.
 const std::string kC0 = "#0072B2", kC1 = "#D55E00", kC2 = "#009E73", kRefColour = "#5A5A5A";
@@ -183,8 +183,8 @@ TEST_F(PlotTest, ThreeSeriesGetDistinctColoursStylesAndALegend) {
 TEST_F(PlotTest, NaNBreaksTheLineAndNeverReachesTheFile) {
     Figure f;
     auto s = ramp("a", 100, 0.0);
-    s.y[50] = kNaN;
-    s.x[70] = kNaN;
+    s.y[50] = kMissing;
+    s.x[70] = kMissing;
     f.series = {s};
     write_figure(f, path("nan"), true, false);
     Svg svg(path("nan.svg"));
@@ -199,7 +199,7 @@ TEST_F(PlotTest, NaNBreaksTheLineAndNeverReachesTheFile) {
 
 TEST_F(PlotTest, EmptyAndAllNaNSeriesAreSkippedWithWarnings) {
     Figure f;
-    f.series = {Series{"empty", {}, {}}, ramp("ok", 20, 0.0), Series{"allnan", {1, 2}, {kNaN, kNaN}}};
+    f.series = {Series{"empty", {}, {}}, ramp("ok", 20, 0.0), Series{"allnan", {1, 2}, {kMissing, kMissing}}};
     const auto r = write_figure(f, path("skip"), true, false);
     ASSERT_EQ(r.warnings.size(), 2u);
     EXPECT_NE(r.warnings[0].find("'empty'"), std::string::npos);

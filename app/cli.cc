@@ -1,0 +1,35 @@
+// The drillbond command line: the top-level app, its sub-commands and the exit-code mapping.
+#include "app/cli.h"
+
+#include <iostream>
+
+#include "app/commands.h"
+#include "graph/diagnostics.h"
+
+namespace drillbond::app {
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"drillbond: drillstring vibration models as bond graphs.\n"
+               "Write a model in XML, then simulate it, print its equations, its modes or its graph."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "drillbond 0.1.0");
+  int exit_code = kOk;
+  add_simulate_command(app, exit_code);
+  add_inspect_commands(app, exit_code);
+  add_sweep_commands(app, exit_code);
+  install_signal_handlers();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kUsage;
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kModelError;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kModelError;
+  }
+  return exit_code;
+}
+
+}  // namespace drillbond::app

@@ -1,0 +1,22 @@
+#pragma once
+// Dense eigenproblems for linear analysis (sim/) and beam modes (components/), solved by LAPACK
+// (dgeev, dsygv). Eigen's header-only solvers give the same values but cost 6-12 s of compile time
+// in every translation unit that instantiates them; these two functions keep that out of the build.
+#include <Eigen/Core>
+
+namespace drillbond {
+
+// Eigenvalues of a general real square matrix (any order). Throws std::runtime_error
+// "<what>: eigenvalue computation failed (...)" if A is not square or the QR iteration fails.
+Eigen::VectorXcd general_eigenvalues(const Eigen::MatrixXd& A, const char* what);
+
+// K v = lambda M v with K symmetric and M symmetric positive definite (only the lower triangles
+// are read): eigenvalues ascending, eigenvectors as columns, normalised to v^T M v = 1.
+struct SymmetricDefiniteEigen {
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+};
+// Throws std::invalid_argument "<what>: ..." if M is not positive definite, or the iteration fails.
+SymmetricDefiniteEigen symmetric_definite_eigen(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, const char* what);
+
+}  // namespace drillbond
