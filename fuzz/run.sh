@@ -6,6 +6,7 @@
 set -eu
 build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS]}
 seconds=${2:-60}
+build=$(mkdir -p "$build" && cd "$build" && pwd)  # absolute: the fuzzer runs from a scratch folder
 src=$(cd "$(dirname "$0")/.." && pwd)
 if [ ! -f "$build/CMakeCache.txt" ]; then
   # -O1 -gline-tables-only (the OSS-Fuzz default): symbolised stacks, and a much faster build than
