@@ -2,7 +2,7 @@
 # another project can `find_package(drillbond)` and link drillbond::graph, drillbond::xml, ...
 include(CMakePackageConfigHelpers)
 
-set(DRILLBOND_LIBS drillbond_graph drillbond_components drillbond_xml drillbond_sim drillbond_plot)
+set(DRILLBOND_LIBS drillbond_graph drillbond_components drillbond_xml drillbond_sim drillbond_sim_cvode drillbond_plot)
 foreach(lib IN LISTS DRILLBOND_LIBS)
   string(REPLACE "drillbond_" "" short ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})

@@ -35,14 +35,18 @@ add_custom_command(
   COMMAND_EXPAND_LISTS
   COMMENT "Bundling CVODE backend with private copies of the SUNDIALS symbols")
 set_source_files_properties(${_cvode_bundle} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+# Its own library, with no link to graph/: a target's custom commands wait for all the targets it
+# links, and every compile of a target that links this one waits for its custom commands, so in
+# drillbond_sim the bundle (and with it all of app/) would wait for graph/ to finish.
+add_library(drillbond_sim_cvode STATIC ${_cvode_bundle})
+set_target_properties(drillbond_sim_cvode PROPERTIES LINKER_LANGUAGE CXX)
 
 # --- library --------------------------------------------------------------------------------------
 add_library(drillbond_sim
   integrator.cc
   simbody_backend.cc
   odeint_backend.cc
-  linear_analysis.cc
-  ${_cvode_bundle})
+  linear_analysis.cc)
 add_library(drillbond::sim ALIAS drillbond_sim)
 target_include_directories(drillbond_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -50,7 +54,7 @@ target_include_directories(drillbond_sim PUBLIC
 target_compile_features(drillbond_sim PUBLIC cxx_std_20)
 target_link_libraries(drillbond_sim
   PUBLIC drillbond_graph Eigen3::Eigen
-  PRIVATE Boost::boost SimTKcommon SimTKmath m)
+  PRIVATE drillbond_sim_cvode Boost::boost SimTKcommon SimTKmath m)
 target_include_directories(drillbond_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 set_target_properties(drillbond_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
