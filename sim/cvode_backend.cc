@@ -3,6 +3,7 @@
 // after the kink). rtol = accuracy, abstol_i = accuracy (quadrature states: kQuadratureAbsTol).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -84,8 +85,16 @@ struct CvodeHandles {
   }
 };
 
+// CVodeGetReturnFlagName returns a malloc'd string that the caller owns.
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : "CVODE flag " + std::to_string(flag);
+  std::free(name);
+  return out;
+}
+
 void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + what + ": " + CVodeGetReturnFlagName(flag));
+  if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + what + ": " + flag_name(flag));
 }
 
 }  // namespace
@@ -156,7 +165,7 @@ void run_cvode_impl(RunContext& ctx) {
       if (flag < 0) {
         double tcur = tret;
         CVodeGetCurrentTime(h.mem, &tcur);
-        ctx.fail(tcur, std::string(CVodeGetReturnFlagName(flag)) + (data.last_error.empty() ? "" : " (" + data.last_error + ")"));
+        ctx.fail(tcur, flag_name(flag) + (data.last_error.empty() ? "" : " (" + data.last_error + ")"));
         break;
       }
       if (!ctx.after_step(tret, y)) break;

@@ -25,10 +25,7 @@ std::string quote(const std::string& s) {
 
 RunResult run_drillbond(const std::vector<std::string>& args, const std::string& cwd, int timeout_s) {
   std::string cmd = "cd " + quote(cwd) + " && timeout -s KILL " + std::to_string(timeout_s) + " " + quote(drillbond_binary());
-  for (const auto& a : args) {
-    cmd += ' ';  // not `" " + quote(a)`: GCC 12 -O3 gives a false -Wrestrict there (GCC PR 105329)
-    cmd += quote(a);
-  }
+  for (const auto& a : args) cmd += " " + quote(a);
   cmd += " 2>&1 </dev/null";
   RunResult r;
   const auto t0 = std::chrono::steady_clock::now();
