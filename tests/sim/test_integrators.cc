@@ -240,15 +240,18 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod, ::testing::ValuesIn(all_method
                          });
 
 TEST(Integrator, StiffSolversTakeFarFewerSteps) {
+  // 1 s is 1e5 time constants of the fast mode: rk-merson needs ~28,000 steps, BDF ~100. The
+  // explicit run does not use the Jacobian, so it is done once.
+  IntegratorSettings s;
+  s.accuracy = 1e-6;
+  s.t_end = 1;
+  s.dt_out = 0.05;
+  s.method = "rk-merson";
+  StiffLinear explicit_sys(1e5, false);
+  const RunOutcome explicit_run = run(explicit_sys, s);
+  ASSERT_EQ(explicit_run.reason, StopReason::Completed) << explicit_run.message;
   for (bool analytic : {false, true}) {
     StiffLinear sys(1e5, analytic);
-    IntegratorSettings s;
-    s.accuracy = 1e-6;
-    s.t_end = 10;
-    s.dt_out = 0.5;
-    s.method = "rk-merson";
-    const RunOutcome explicit_run = run(sys, s);
-    ASSERT_EQ(explicit_run.reason, StopReason::Completed) << explicit_run.message;
     for (const char* stiff : {"cpodes-bdf", "cvode-bdf"}) {
       s.method = stiff;
       std::vector<Sample> samples;
