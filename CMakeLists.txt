@@ -15,6 +15,8 @@ option(DRILLBOND_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSaniti
 option(DRILLBOND_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 # Unity builds compile each library as a few large translation units, so Eigen, Boost and CLI11 are
 # parsed a few times instead of once per file: the drillbond target builds in about half the time.
+# File-local helpers must therefore have names unique within their library (CI checks this with
+# one unit per library); shared helpers belong in the library's header (components/component.h).
 option(DRILLBOND_UNITY_BUILD "Compile each target as a few combined translation units" ON)
 set(CMAKE_UNITY_BUILD ${DRILLBOND_UNITY_BUILD})
 if(DRILLBOND_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

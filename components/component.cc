@@ -152,6 +152,23 @@ Element make_element(const std::string& id, ElementKind kind, const std::string&
   return e;
 }
 
+std::optional<std::size_t> numbered_name(const std::string& s, const std::string& prefix) {
+  if (s.size() <= prefix.size() || s.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+  std::size_t n = 0;
+  for (std::size_t i = prefix.size(); i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9' || n > 100000) return std::nullopt;
+    n = 10 * n + static_cast<std::size_t>(s[i] - '0');
+  }
+  if (n == 0) return std::nullopt;
+  return n;
+}
+
+void DeliveredPowerOutput::bind(const ModelLayout& layout) {
+  e_ = layout.effort_slot(element_);
+  f_ = layout.flow_slot(element_);
+  sign_ = -layout.inward_sign(element_);
+}
+
 void LinearStateOutput::bind(const ModelLayout& layout) {
   index_.clear();
   for (const auto& e : elements_) index_.push_back(layout.state_index(e));

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -128,6 +129,11 @@ std::string format_number(double v, int precision = 6);
 Element make_element(const std::string& id, ElementKind kind, const std::string& origin, const SourceLocation& where,
                      LawPtr law = nullptr);
 
+// "mode12" -> 12 for prefix "mode"; nullopt unless the rest is a positive integer (<= 1e6).
+std::optional<std::size_t> numbered_name(const std::string& s, const std::string& prefix);
+
+inline constexpr double kPi = std::numbers::pi;
+
 // Output helpers shared by components: a linear combination of states, and a function of states.
 class LinearStateOutput final : public OutputFunction {
  public:
@@ -173,6 +179,30 @@ class StateFunctionOutput final : public OutputFunction {
   Fn fn_;
   std::vector<std::size_t> index_;
   mutable std::vector<double> buffer_;
+};
+
+// value = a constant fixed at build time (a modal frequency, a participation factor).
+class ConstantOutput final : public OutputFunction {
+ public:
+  explicit ConstantOutput(double v) : v_(v) {}
+  void bind(const ModelLayout&) override {}
+  double value(const RunView&) const override { return v_; }
+
+ private:
+  double v_;
+};
+
+// Power a source element delivers into what it is connected to: -inward * e * f (positive = delivered).
+class DeliveredPowerOutput final : public OutputFunction {
+ public:
+  explicit DeliveredPowerOutput(std::string element) : element_(std::move(element)) {}
+  void bind(const ModelLayout& layout) override;
+  double value(const RunView& run) const override { return sign_ * run.vars[e_] * run.vars[f_]; }
+
+ private:
+  std::string element_;
+  std::size_t e_ = 0, f_ = 0;
+  double sign_ = 1.0;
 };
 
 }  // namespace drillbond::components

@@ -8,8 +8,6 @@ namespace drillbond::components {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 std::string kilonewtons(double newtons) { return format_number(newtons / 1e3, 4) + " kN"; }
 
 std::string list(const std::vector<std::size_t>& v) {
@@ -18,27 +16,6 @@ std::string list(const std::vector<std::size_t>& v) {
   return s;
 }
 
-class ConstantOutput final : public OutputFunction {
- public:
-  explicit ConstantOutput(double v) : v_(v) {}
-  void bind(const ModelLayout&) override {}
-  double value(const RunView&) const override { return v_; }
-
- private:
-  double v_;
-};
-
-// "mode12" -> 12 (with prefix "mode"); nullopt if the rest is not a positive integer.
-std::optional<std::size_t> numbered(const std::string& s, const std::string& prefix) {
-  if (s.size() <= prefix.size() || s.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
-  std::size_t n = 0;
-  for (std::size_t i = prefix.size(); i < s.size(); ++i) {
-    if (s[i] < '0' || s[i] > '9' || n > 100000) return std::nullopt;
-    n = 10 * n + static_cast<std::size_t>(s[i] - '0');
-  }
-  if (n == 0) return std::nullopt;
-  return n;
-}
 
 }  // namespace
 
@@ -86,7 +63,7 @@ ModalBeamSpan::ModalBeamSpan(const ComponentArgs& a) : Component(a.id, a.where) 
     if (!(p.x > 0.0 && p.x < L_))
       throw ModelError(loc, who + " at x = " + format_number(p.x) + " m is outside the span: x must be in (0, " + format_number(L_) +
                                 ") m, measured from the span's lower end (the ends are pinned and do not move)");
-    if (p.name.empty() || p.name.find('.') != std::string::npos || numbered(p.name, "mode"))
+    if (p.name.empty() || p.name.find('.') != std::string::npos || numbered_name(p.name, "mode"))
       throw ModelError(loc, who + ": a point name must be non-empty, contain no '.', and not be 'mode<n>'");
     points_.push_back({p.name, p.x, false});
   }
@@ -185,14 +162,14 @@ std::shared_ptr<OutputFunction> ModalBeamSpan::output(const std::string& name) c
       }
       if (!elems.empty()) return std::make_shared<LinearStateOutput>(elems, coefs);
     }
-    if (const auto n = numbered(head, "mode"); n && *n <= n_modes_) {
+    if (const auto n = numbered_name(head, "mode"); n && *n <= n_modes_) {
       if (what == "displacement") return std::make_shared<LinearStateOutput>(std::vector{stiffness_element(*n)}, std::vector{1.0});
       if (what == "velocity")
         return std::make_shared<LinearStateOutput>(std::vector{mass_element(*n)}, std::vector{1.0 / m_[*n - 1]});
     }
   }
   if (name == "buckling_load") return std::make_shared<ConstantOutput>(P_cr_);
-  if (const auto n = numbered(name, "frequency"); n && *n <= n_modes_) return std::make_shared<ConstantOutput>(frequency(*n));
+  if (const auto n = numbered_name(name, "frequency"); n && *n <= n_modes_) return std::make_shared<ConstantOutput>(frequency(*n));
   if (name == "energy") {
     std::vector<std::string> elems;
     for (std::size_t n = 1; n <= n_modes_; ++n) {

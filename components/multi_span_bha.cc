@@ -10,18 +10,7 @@ namespace drillbond::components {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr std::size_t kMaxSections = 4, kMaxStabilizers = 4;
-
-class ConstantOutput final : public OutputFunction {
- public:
-  explicit ConstantOutput(double v) : v_(v) {}
-  void bind(const ModelLayout&) override {}
-  double value(const RunView&) const override { return v_; }
-
- private:
-  double v_;
-};
 
 // Symmetric linear C-field: e = K q, stored energy q^T K q / 2.
 class MatrixFieldLaw final : public Law {
@@ -103,16 +92,6 @@ class PortStateOutput final : public OutputFunction {
   mutable std::vector<double> buf_;
 };
 
-std::optional<std::size_t> numbered(const std::string& s, const std::string& prefix) {
-  if (s.size() <= prefix.size() || s.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
-  std::size_t n = 0;
-  for (std::size_t i = prefix.size(); i < s.size(); ++i) {
-    if (s[i] < '0' || s[i] > '9' || n > 100000) return std::nullopt;
-    n = 10 * n + static_cast<std::size_t>(s[i] - '0');
-  }
-  if (n == 0) return std::nullopt;
-  return n;
-}
 
 std::string who(const ComponentArgs& a) { return "component '" + a.id + "': "; }
 
@@ -218,7 +197,7 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
     const std::string w = "component '" + id() + "': point '" + p.name + "'";
     if (!(p.x >= 0.0 && p.x <= L))
       throw ModelError(loc, w + " at x = " + format_number(p.x) + " m is outside the BHA [0, " + format_number(L) + "] m (x from the bit)");
-    if (p.name.empty() || p.name.find('.') != std::string::npos || numbered(p.name, "mode") || numbered(p.name, "frequency"))
+    if (p.name.empty() || p.name.find('.') != std::string::npos || numbered_name(p.name, "mode") || numbered_name(p.name, "frequency"))
       throw ModelError(loc, w + ": a point name must be non-empty, contain no '.', and not be 'mode<n>'");
     points_.push_back({p.name, p.x, {false, false}});
   }
@@ -383,13 +362,13 @@ std::shared_ptr<OutputFunction> MultiSpanBha::output(const std::string& name) co
         });
       }
     }
-    if (const auto n = numbered(head, "mode"); n && *n <= n_modes_)
+    if (const auto n = numbered_name(head, "mode"); n && *n <= n_modes_)
       for (std::size_t pl = 0; pl < planes_; ++pl)
         if (rest == std::string(pl ? "y" : "x") + ".displacement")
           return std::make_shared<PortStateOutput>(std::vector{displacement_state(pl, *n)},
                                                    [](double, const std::vector<double>& x) { return x[0]; });
   }
-  if (const auto n = numbered(name, "frequency"); n && *n <= n_modes_) return std::make_shared<ConstantOutput>(frequency(*n));
+  if (const auto n = numbered_name(name, "frequency"); n && *n <= n_modes_) return std::make_shared<ConstantOutput>(frequency(*n));
   if (name == "participation") return std::make_shared<ConstantOutput>(participation());
   std::vector<std::string> known;
   for (const auto& p : points_) {

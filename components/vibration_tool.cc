@@ -6,25 +6,6 @@
 
 namespace drillbond::components {
 
-namespace {
-// Power leaving the source into what it is connected to: -inward * e * f (positive = delivered).
-class DeliveredPower final : public OutputFunction {
- public:
-  explicit DeliveredPower(std::string element) : element_(std::move(element)) {}
-  void bind(const ModelLayout& layout) override {
-    e_ = layout.effort_slot(element_);
-    f_ = layout.flow_slot(element_);
-    sign_ = -layout.inward_sign(element_);
-  }
-  double value(const RunView& run) const override { return sign_ * run.vars[e_] * run.vars[f_]; }
-
- private:
-  std::string element_;
-  std::size_t e_ = 0, f_ = 0;
-  double sign_ = 1.0;
-};
-}  // namespace
-
 void SineForceLaw::evaluate(const double*, double* out, const LawContext& ctx) const {
   out[0] = mean_ + a_ * std::sin(w_ * ctx.t + phi_);
 }
@@ -59,7 +40,7 @@ void VibrationTool::build(BondGraph& g) {
 
 std::shared_ptr<OutputFunction> VibrationTool::output(const std::string& name) const {
   if (name == "force") return std::make_shared<BondVariableOutput>(id(), BondVariableOutput::Which::Effort);
-  if (name == "power") return std::make_shared<DeliveredPower>(id());
+  if (name == "power") return std::make_shared<DeliveredPowerOutput>(id());
   unknown_output(name, {"force", "power"});
 }
 
