@@ -17,74 +17,9 @@ std::optional<ProbeQuantity> probe_quantity_from_name(const std::string& name) {
 
 // ---- hot path -------------------------------------------------------------------------------
 
-void CompiledModel::run(double t, const double* x) {
-  double* v = vars_.data();
-  std::memcpy(v, x, n_states_ * sizeof(double));
-  const LawContext ctx{t, x};
-  const std::uint32_t* args = arg_slots_.data();
-  const double* coefs = arg_coefs_.data();
-  for (const Op& op : ops_) {
-    switch (op.kind) {
-      case OpKind::Source: {
-        double out;
-        op.law->evaluate(nullptr, &out, ctx);
-        v[op.out] = op.coef * out;
-        break;
-      }
-      case OpKind::Law1: {
-        const double in = op.in_sign * v[op.in];
-        double out;
-        op.law->evaluate(&in, &out, ctx);
-        v[op.out] = op.coef * out;
-        break;
-      }
-      case OpKind::LawN: {
-        const std::uint32_t n = op.arg_count;
-        double* lin = law_in_.data();
-        double* lout = law_out_.data();
-        for (std::uint32_t k = 0; k < n; ++k) lin[k] = coefs[op.arg_begin + k] * v[args[op.arg_begin + k]];
-        op.law->evaluate(lin, lout, ctx);
-        for (std::uint32_t k = 0; k < n; ++k) v[args[op.arg_begin + n + k]] = coefs[op.arg_begin + n + k] * lout[k];
-        break;
-      }
-      case OpKind::Sum: {
-        double s = 0.0;
-        const std::uint32_t end = op.arg_begin + op.arg_count;
-        for (std::uint32_t k = op.arg_begin; k < end; ++k) s += coefs[k] * v[args[k]];
-        v[op.out] = s;
-        break;
-      }
-      case OpKind::Scale: v[op.out] = op.coef * v[op.in]; break;
-      case OpKind::ModScale: {
-        double r;
-        op.law->evaluate(nullptr, &r, ctx);
-        v[op.out] = r * v[op.in];
-        break;
-      }
-      case OpKind::ModDivide: {
-        double r;
-        op.law->evaluate(nullptr, &r, ctx);
-        v[op.out] = v[op.in] / r;
-        break;
-      }
-      case OpKind::LinearBlock: {
-        const std::uint32_t nv = op.arg_count, nu = op.arg_count2;
-        const std::uint32_t* outs = args + op.arg_begin;
-        const std::uint32_t* ins = outs + nv;
-        const double* M = block_matrix_.data() + op.in;
-        for (std::uint32_t r = 0; r < nv; ++r) {
-          double s = 0.0;
-          for (std::uint32_t c = 0; c < nu; ++c) s += M[r * nu + c] * v[ins[c]];
-          v[outs[r]] = s;
-        }
-        break;
-      }
-    }
-  }
-}
-
 namespace {
 
+// The nonlinear ops (sources, laws, modulated elements): shared by the op program and the lowered one.
 [[gnu::always_inline]] inline void run_nonlinear(const CompiledModel::Op& op, double* v, const LawContext& ctx,
                                                  const std::uint32_t* args, const double* coefs, double* lin,
                                                  double* lout) {
@@ -125,6 +60,43 @@ namespace {
     default: break;  // linear ops are folded into the rows
   }
 }
+
+}  // namespace
+
+void CompiledModel::run(double t, const double* x) {
+  double* v = vars_.data();
+  std::memcpy(v, x, n_states_ * sizeof(double));
+  const LawContext ctx{t, x};
+  const std::uint32_t* args = arg_slots_.data();
+  const double* coefs = arg_coefs_.data();
+  for (const Op& op : ops_) {
+    switch (op.kind) {
+      case OpKind::Sum: {
+        double s = 0.0;
+        const std::uint32_t end = op.arg_begin + op.arg_count;
+        for (std::uint32_t k = op.arg_begin; k < end; ++k) s += coefs[k] * v[args[k]];
+        v[op.out] = s;
+        break;
+      }
+      case OpKind::Scale: v[op.out] = op.coef * v[op.in]; break;
+      case OpKind::LinearBlock: {
+        const std::uint32_t nv = op.arg_count, nu = op.arg_count2;
+        const std::uint32_t* outs = args + op.arg_begin;
+        const std::uint32_t* ins = outs + nv;
+        const double* M = block_matrix_.data() + op.in;
+        for (std::uint32_t r = 0; r < nv; ++r) {
+          double s = 0.0;
+          for (std::uint32_t c = 0; c < nu; ++c) s += M[r * nu + c] * v[ins[c]];
+          v[outs[r]] = s;
+        }
+        break;
+      }
+      default: run_nonlinear(op, v, ctx, args, coefs, law_in_.data(), law_out_.data()); break;
+    }
+  }
+}
+
+namespace {
 
 [[gnu::always_inline]] inline double row_value(const CompiledModel::LowRow& r, const std::uint32_t* idx,
                                               const double* coef, const double* x, const double* v) {
