@@ -31,13 +31,8 @@ PortRef MassImbalance::use_port(const std::string& port) {
 void MassImbalance::build(BondGraph& g) {
   if (!connected_)
     fail("port 'port' is not connected; connect it to a span point: <connect from=\"" + id() + ".port\" to=\"span.point\"/>");
-  Element e;
-  e.id = id();
-  e.kind = ElementKind::Se;
-  e.law = std::make_shared<CosineForceLaw>(force_amplitude(), omega_, phi_);
-  e.where = where();
-  e.origin = id();
-  g.add_element(std::move(e));
+  g.add_element(make_element(id(), ElementKind::Se, id(), where(),
+                             std::make_shared<CosineForceLaw>(force_amplitude(), omega_, phi_)));
 }
 
 std::shared_ptr<OutputFunction> MassImbalance::output(const std::string& name) const {

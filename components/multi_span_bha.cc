@@ -236,13 +236,8 @@ PortRef MultiSpanBha::use_port(const std::string& port) {
 
 void MultiSpanBha::build(BondGraph& g) {
   const auto element = [&](const std::string& eid, ElementKind kind, LawPtr law = nullptr, std::vector<double> x0 = {}) {
-    Element e;
-    e.id = eid;
-    e.kind = kind;
-    e.law = std::move(law);
+    Element e = make_element(eid, kind, id(), where(), std::move(law));
     e.initial_state = std::move(x0);
-    e.where = where();
-    e.origin = id();
     g.add_element(std::move(e));
   };
   for (std::size_t pl = 0; pl < planes_; ++pl)

@@ -104,13 +104,8 @@ void RadialContact::build(BondGraph& g) {
     fail(std::string("port '") + (connected_[0] ? "y" : "x") + "' is not connected; connect both planes of a point: <connect from=\"bha.p.x\" to=\"" +
          id() + ".x\"/> and from=\"bha.p.y\" to=\"" + id() + ".y\"");
   const auto element = [&](const std::string& eid, ElementKind kind, LawPtr law, std::vector<double> x0) {
-    Element e;
-    e.id = eid;
-    e.kind = kind;
-    e.law = std::move(law);
+    Element e = make_element(eid, kind, id(), where(), std::move(law));
     e.initial_state = std::move(x0);
-    e.where = where();
-    e.origin = id();
     g.add_element(std::move(e));
   };
   element(id() + ".x", ElementKind::One, nullptr, {});

@@ -27,14 +27,10 @@ void RotatingUnbalance::build(BondGraph& g) {
     fail("ports 'x' and 'y' are not connected: <connect from=\"" + id() + ".x\" to=\"bha.p.x\"/> (and .y)");
   for (int k = 0; k < 2; ++k) {
     if (!connected_[k]) continue;
-    Element e;
-    e.id = id() + (k ? ".y" : ".x");
-    e.kind = ElementKind::Se;
     // sin(a) = cos(a - pi/2)
-    e.law = std::make_shared<CosineForceLaw>(force_amplitude(), omega_, phi_ - (k ? std::numbers::pi / 2 : 0.0));
-    e.where = where();
-    e.origin = id();
-    g.add_element(std::move(e));
+    g.add_element(make_element(id() + (k ? ".y" : ".x"), ElementKind::Se, id(), where(),
+                               std::make_shared<CosineForceLaw>(force_amplitude(), omega_,
+                                                                phi_ - (k ? std::numbers::pi / 2 : 0.0))));
   }
 }
 

@@ -29,13 +29,8 @@ PortRef VibrationTool::use_port(const std::string& port) {
 void VibrationTool::build(BondGraph& g) {
   if (!connected_)
     fail("port 'port' is not connected; connect it to a span point: <connect from=\"" + id() + ".port\" to=\"span.point\"/>");
-  Element e;
-  e.id = id();
-  e.kind = ElementKind::Se;
-  e.law = std::make_shared<SineForceLaw>(F0_, 2.0 * std::numbers::pi * f_, phi_, mean_);
-  e.where = where();
-  e.origin = id();
-  g.add_element(std::move(e));
+  g.add_element(make_element(id(), ElementKind::Se, id(), where(),
+                             std::make_shared<SineForceLaw>(F0_, 2.0 * std::numbers::pi * f_, phi_, mean_)));
 }
 
 std::shared_ptr<OutputFunction> VibrationTool::output(const std::string& name) const {

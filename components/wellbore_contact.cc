@@ -85,13 +85,8 @@ void WellboreContact::build(BondGraph& g) {
     fail("port 'port' is not connected; connect a span point to it: <connect from=\"span.point\" to=\"" + id() +
          ".port\"/>");
   const auto element = [&](const std::string& eid, ElementKind kind, LawPtr law, std::vector<double> x0) {
-    Element e;
-    e.id = eid;
-    e.kind = kind;
-    e.law = std::move(law);
+    Element e = make_element(eid, kind, id(), where(), std::move(law));
     e.initial_state = std::move(x0);
-    e.where = where();
-    e.origin = id();
     g.add_element(std::move(e));
   };
   element(id(), ElementKind::One, nullptr, {});
