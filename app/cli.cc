@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/output.h"
 #include "graph/diagnostics.h"
 
 namespace drillbond::app {
@@ -12,7 +13,7 @@ int run_cli(int argc, char** argv) {
   CLI::App app{"drillbond: drillstring vibration models as bond graphs.\n"
                "Write a model in XML, then simulate it, print its equations, its modes or its graph."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "drillbond 0.1.0");
+  app.set_version_flag("--version", "drillbond " DRILLBOND_VERSION);
   int exit_code = kOk;
   add_simulate_command(app, exit_code);
   add_inspect_commands(app, exit_code);
@@ -25,6 +26,9 @@ int run_cli(int argc, char** argv) {
   } catch (const ModelError& e) {
     std::cerr << e.what() << "\n";
     return kModelError;
+  } catch (const OutputError& e) {
+    std::cerr << "error: " << e.what() << " (previous results kept)\n";
+    return kOutputError;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kModelError;

@@ -7,8 +7,9 @@
 namespace drillbond::app {
 
 // Exit codes (docs/cli.md): 0 ok, 1 bad model or input, 2 bad command line, 3 run failed
-// numerically (partial results kept), 130 interrupted (partial results kept).
-enum ExitCode { kOk = 0, kModelError = 1, kUsage = 2, kRunFailed = 3, kInterrupted = 130 };
+// numerically (partial results kept), 4 results could not be written (disk full, I/O error,
+// target not a regular file, output folder in use; previous results kept), 130 interrupted.
+enum ExitCode { kOk = 0, kModelError = 1, kUsage = 2, kRunFailed = 3, kOutputError = 4, kInterrupted = 130 };
 
 std::atomic<bool>& interrupt_flag();
 void install_signal_handlers();

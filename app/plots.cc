@@ -40,10 +40,41 @@ plot::Figure figure_for(const xml::PlotSpec& p, const RunReport& first) {
   return f;
 }
 
+// Renders to "<dir>/<name>.partial.*" and stages each file over "<dir>/<name>.*".
+std::vector<std::string> write_staged_figure(const plot::Figure& f, const std::string& dir, const std::string& name,
+                                             std::vector<std::string>& warnings, OutputSet& staged) {
+  const std::string final_prefix = dir + "/" + name, staged_prefix = final_prefix + ".partial";
+  for (const char* ext : {".svg", ".png"}) check_replaceable(final_prefix + ext);
+  auto r = plot::write_figure(f, staged_prefix);
+  std::vector<std::string> files;
+  for (const auto& file : r.files) {
+    const std::string ext = file.substr(staged_prefix.size());
+    staged.add_staged(file, final_prefix + ext, true);
+    files.push_back(final_prefix + ext);
+  }
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+  return files;
+}
+
 }  // namespace
 
+void check_plots(const xml::ModelSpec& spec, const RunReport& built) {
+  for (const auto& p : spec.plots) {
+    column(built, p.x, p);
+    for (const auto& y : p.y) column(built, y, p);
+    for (const auto* exprs : {&p.hline_exprs, &p.vline_exprs})
+      for (const auto& e : *exprs) {
+        try {
+          evaluate_constant_expression(e, built.parameters);
+        } catch (const std::exception& ex) {
+          throw ModelError(p.where, "plot '" + p.name + "': reference line '" + e + "': " + ex.what());
+        }
+      }
+  }
+}
+
 std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunReport& run, const std::string& dir,
-                                         std::vector<std::string>& warnings) {
+                                         std::vector<std::string>& warnings, OutputSet& staged) {
   std::vector<std::string> files;
   for (const auto& p : spec.plots) {
     if (p.cases == "all") continue;
@@ -58,15 +89,15 @@ std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunRe
       s.y = column(run, y, p);
       f.series.push_back(std::move(s));
     }
-    auto r = plot::write_figure(f, dir + "/" + p.name);
-    files.insert(files.end(), r.files.begin(), r.files.end());
-    warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+    const auto written = write_staged_figure(f, dir, p.name, warnings, staged);
+    files.insert(files.end(), written.begin(), written.end());
   }
   return files;
 }
 
 std::vector<std::string> write_overlay_plots(const xml::ModelSpec& spec, const std::vector<RunReport>& runs,
-                                             const std::string& dir, std::vector<std::string>& warnings) {
+                                             const std::string& dir, std::vector<std::string>& warnings,
+                                             OutputSet& staged) {
   std::vector<std::string> files;
   if (runs.empty()) return files;
   for (const auto& p : spec.plots) {
@@ -81,9 +112,8 @@ std::vector<std::string> write_overlay_plots(const xml::ModelSpec& spec, const s
         s.y = column(run, y, p);
         f.series.push_back(std::move(s));
       }
-    auto r = plot::write_figure(f, dir + "/" + p.name);
-    files.insert(files.end(), r.files.begin(), r.files.end());
-    warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+    const auto written = write_staged_figure(f, dir, p.name, warnings, staged);
+    files.insert(files.end(), written.begin(), written.end());
   }
   return files;
 }

@@ -3,15 +3,23 @@
 #include <string>
 #include <vector>
 
+#include "app/output.h"
 #include "app/run.h"
 
 namespace drillbond::app {
 
-// Plots without cases="all": one file per plot in the run's folder. Returns the files written.
+// Resolves every plot's x and y columns and its hline/vline expressions against a built run
+// (header and parameters), before the run writes anything. Throws ModelError at the <plot> line.
+void check_plots(const xml::ModelSpec& spec, const RunReport& built);
+
+// Plots are rendered to "<dir>/<name>.partial.svg/.png" and staged in `staged`, so they replace
+// the previous plots only together with the results (OutputSet::commit). Return the final names.
+// Plots without cases="all": one file per plot in the run's folder.
 std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunReport& run, const std::string& dir,
-                                         std::vector<std::string>& warnings);
+                                         std::vector<std::string>& warnings, OutputSet& staged);
 // Plots with cases="all": every case overlaid, one file in `dir`.
 std::vector<std::string> write_overlay_plots(const xml::ModelSpec& spec, const std::vector<RunReport>& runs,
-                                             const std::string& dir, std::vector<std::string>& warnings);
+                                             const std::string& dir, std::vector<std::string>& warnings,
+                                             OutputSet& staged);
 
 }  // namespace drillbond::app

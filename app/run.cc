@@ -1,30 +1,164 @@
 #include "app/run.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
-#include <sstream>
+#include <nlohmann/json.hpp>
 
+#include "app/h5_output.h"
 #include "app/output.h"
 #include "app/progress.h"
+
+#ifndef DRILLBOND_VERSION
+#define DRILLBOND_VERSION "unknown"
+#endif
 
 namespace drillbond::app {
 
 namespace {
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (c == '\n') { o += "\\n"; continue; }
-    o += c;
-  }
-  return o;
+
+using OrderedJson = nlohmann::ordered_json;
+
+std::string utc_timestamp(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
 }
-std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
+
+// <parameter unit="..."> of the top-level parameters.
+std::map<std::string, std::string> parameter_units(const xml::ModelSpec& spec) {
+  std::map<std::string, std::string> units;
+  for (const auto& c : spec.root.children) {
+    if (c.tag != "parameter") continue;
+    const auto name = c.attributes.find("name"), unit = c.attributes.find("unit");
+    if (name != c.attributes.end()) units[name->second.value] = unit != c.attributes.end() ? unit->second.value : "";
+  }
+  return units;
+}
+
+OrderedJson column_list(const std::vector<ColumnInfo>& columns) {
+  OrderedJson list = OrderedJson::array();
+  for (const auto& c : columns) list.push_back({{"name", c.name}, {"unit", c.unit}});
+  return list;
+}
+
+// Everything run.json records, built with nlohmann::json so that any name (quotes, control
+// characters, invalid UTF-8 replaced by U+FFFD) gives valid JSON. NaN and infinities become null.
+struct RunRecord {
+  std::string started_utc, format, input_sha256;
+  std::vector<ColumnInfo> results_columns, energy_columns;
+  std::vector<std::string> files;
+};
+
+std::string run_json(const RunReport& rep, const xml::ModelSpec& spec, const RunOptions& opt, const RunRecord& rec) {
+  OrderedJson j;
+  j["tool"] = "drillbond";
+  j["tool_version"] = DRILLBOND_VERSION;
+  j["model"] = spec.name;
+  j["case"] = opt.case_name;
+  j["input_file"] = spec.file;
+  j["input_sha256"] = rec.input_sha256;
+  j["started_utc"] = rec.started_utc;
+  j["status"] = rep.ok ? "complete" : "partial";
+  j["stop_reason"] = rep.stop_reason;
+  j["message"] = rep.message;
+  j["t_stop"] = rep.t_stop;
+  j["t_end"] = rep.simulation.t_end;
+  j["dt_out"] = rep.simulation.dt_out;
+  j["integrator"] = rep.simulation.integrator;
+  j["accuracy"] = rep.simulation.accuracy;
+  j["max_step"] = rep.simulation.max_step;
+  j["events_localized"] = rep.simulation.localize_events;
+  j["steps"] = rep.stats.steps;
+  j["rhs_evaluations"] = rep.stats.rhs_evaluations;
+  j["failed_steps"] = rep.stats.failed_steps;
+  j["events"] = rep.stats.events;
+  j["wall_seconds"] = rep.stats.wall_seconds;
+  j["energy_max_relative_residual"] = rep.max_relative_residual;
+  j["format"] = rec.format;
+  j["files"] = rec.files;
+  OrderedJson params = OrderedJson::object(), units = OrderedJson::object();
+  const auto unit_of = parameter_units(spec);
+  for (const auto& [k, v] : rep.parameters) {
+    params[k] = v;
+    const auto u = unit_of.find(k);
+    units[k] = u != unit_of.end() ? u->second : "";
+  }
+  j["parameters"] = params;
+  j["parameter_units"] = units;
+  j["notes"] = rep.notes;
+  j["columns"] = column_list(rec.results_columns);
+  j["energy_columns"] = column_list(rec.energy_columns);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+// The results files of one run: CSV (results.csv + energy.csv) or HDF5 (results.h5).
+class ResultsSink {
+ public:
+  ResultsSink(const std::string& dir, const std::string& format, const std::vector<ColumnInfo>& results,
+              const std::vector<ColumnInfo>& energy, bool units_in_header) {
+    if (format == "h5") {
+      h5_ = std::make_unique<H5ResultsFile>(dir + "/results.h5", results, energy);
+      return;
+    }
+    const auto header = [&](const std::vector<ColumnInfo>& cols) {
+      std::vector<std::string> h;
+      for (const auto& c : cols) h.push_back(units_in_header && !c.unit.empty() ? c.name + " [" + c.unit + "]" : c.name);
+      return h;
+    };
+    results_ = std::make_unique<StreamingCsv>(dir + "/results.csv", header(results));
+    energy_ = std::make_unique<StreamingCsv>(dir + "/energy.csv", header(energy));
+  }
+  bool results_row(const double* v, std::size_t n) { return h5_ ? h5_->results_row(v) : results_->row(v, n); }
+  bool energy_row(const double* v, std::size_t n) { return h5_ ? h5_->energy_row(v) : energy_->row(v, n); }
+  bool failed() const { return h5_ ? h5_->failed() : results_->failed() || energy_->failed(); }
+  std::string error() const {
+    if (h5_) return h5_->error();
+    return results_->failed() ? results_->error() : energy_->error();
+  }
+  std::vector<std::string> file_names() const {
+    if (h5_) return {"results.h5"};
+    return {"results.csv", "energy.csv"};
+  }
+  std::string partial_name() const { return h5_ ? h5_->partial_path() : results_->partial_path(); }
+  // Writes, syncs and closes every file and stages the renames. Throws OutputError.
+  void finish(OutputSet& set, const std::vector<std::pair<std::string, std::string>>& h5_attributes) {
+    if (h5_) {
+      h5_->finish("complete", h5_attributes);
+      set.add_staged(h5_->partial_path(), h5_->final_path());
+      return;
+    }
+    results_->finish();
+    energy_->finish();
+    set.add_staged(results_->partial_path(), results_->final_path());
+    set.add_staged(energy_->partial_path(), energy_->final_path());
+  }
+  void abandon(const std::string& reason, const std::vector<std::pair<std::string, std::string>>& h5_attributes) {
+    if (h5_) {
+      h5_->abandon(reason, h5_attributes);
+      return;
+    }
+    results_->abandon(reason);
+    energy_->abandon(reason);
+  }
+
+ private:
+  std::unique_ptr<StreamingCsv> results_, energy_;
+  std::unique_ptr<H5ResultsFile> h5_;
+};
+
 }  // namespace
 
 RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   RunReport rep;
+  RunRecord rec;
+  rec.started_utc = utc_timestamp(std::chrono::system_clock::now());
+  rep.case_name = opt.case_name;
   xml::BuildOptions bo;
   bo.overrides = opt.overrides;
   auto built = xml::build(spec, bo);
@@ -38,7 +172,14 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   if (opt.max_step) sim.max_step = *opt.max_step;
   if (opt.integrator) sim.integrator = *opt.integrator;
   if (opt.events) sim.localize_events = *opt.events;
+  if (opt.format) sim.format = *opt.format;
   rep.simulation = sim;
+  rec.format = sim.format;
+  SourceLocation simulation_where{spec.file, 0};
+  for (const auto& c : spec.root.children)
+    if (c.tag == "simulation") simulation_where = c.where;
+  if (sim.format != "csv" && sim.format != "h5")
+    throw ModelError(simulation_where, "results format '" + sim.format + "' is not csv or h5");
 
   IntegratorSettings is;
   is.method = sim.integrator;
@@ -56,15 +197,38 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   }
   rep.columns.assign(rep.header.size(), {});
   const std::size_t np = model.probe_count();
-  std::vector<double> row(np + 1), erow(6);
 
-  std::unique_ptr<StreamingCsv> results, energy;
+  // Written columns: time, then every probe or the --probes selection in the order given.
+  std::vector<std::size_t> written{0};
+  if (opt.probes.empty()) {
+    for (std::size_t k = 1; k < rep.header.size(); ++k) written.push_back(k);
+  } else {
+    for (const auto& name : opt.probes) {
+      const auto it = std::find(rep.header.begin() + 1, rep.header.end(), name);
+      if (it == rep.header.end()) {
+        std::string names;
+        for (std::size_t k = 1; k < rep.header.size(); ++k) names += (k > 1 ? ", " : "") + rep.header[k];
+        throw ModelError({spec.file, 0}, "--probes: the model has no probe '" + name + "' (probes: " +
+                                             (names.empty() ? "none" : names) + ")");
+      }
+      const auto index = static_cast<std::size_t>(it - rep.header.begin());
+      if (std::find(written.begin(), written.end(), index) != written.end())
+        throw ModelError({spec.file, 0}, "--probes: probe '" + name + "' given twice");
+      written.push_back(index);
+    }
+  }
+  for (std::size_t k : written) rec.results_columns.push_back({rep.header[k], rep.units[k]});
+  rec.energy_columns = {{"time", "s"}, {"stored", "J"}, {"supplied", "J"}, {"dissipated", "J"}, {"residual", "J"},
+                        {"relative_residual", "1"}};
+  if (opt.on_built) opt.on_built(rep);
+
+  std::vector<double> row(np + 1), written_row(written.size()), erow(6);
+  std::unique_ptr<ResultsSink> sink;
   if (!opt.out_dir.empty()) {
-    std::filesystem::create_directories(opt.out_dir);
-    results = std::make_unique<StreamingCsv>(opt.out_dir + "/results.csv", rep.header);
-    energy = std::make_unique<StreamingCsv>(opt.out_dir + "/energy.csv",
-                                            std::vector<std::string>{"time", "stored", "supplied", "dissipated", "residual",
-                                                                     "relative_residual"});
+    if (std::filesystem::is_regular_file(spec.file)) rec.input_sha256 = sha256_file(spec.file);
+    create_output_folder(opt.out_dir);
+    sink = std::make_unique<ResultsSink>(opt.out_dir, sim.format, rec.results_columns, rec.energy_columns,
+                                         opt.units_in_header);
   }
   Progress progress(opt.label, sim.t_end, opt.quiet);
   double scale = 0.0;
@@ -77,55 +241,72 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
     row[0] = t;
     model.sample_outputs(t, x, row.data() + 1);
     for (std::size_t k = 0; k <= np; ++k) rep.columns[k].push_back(row[k]);
-    if (results) results->row(row.data(), row.size());
     const auto a = model.energy_audit(t, x);
     scale = std::max({scale, std::fabs(a.stored), std::fabs(a.supplied), std::fabs(a.dissipated)});
     const double rel = scale > 0 ? std::fabs(a.residual) / scale : 0.0;
     rep.max_relative_residual = std::max(rep.max_relative_residual, rel);
     rep.final_residual = a.residual;
-    if (energy) {
-      erow = {t, a.stored, a.supplied, a.dissipated, a.residual, rel};
-      energy->row(erow.data(), erow.size());
-    }
     progress.update(t);
-    return true;
+    if (!sink) return true;
+    for (std::size_t k = 0; k < written.size(); ++k) written_row[k] = row[written[k]];
+    erow = {t, a.stored, a.supplied, a.dissipated, a.residual, rel};
+    // A failed write stops the run: continuing would only compute results that cannot be kept.
+    return sink->results_row(written_row.data(), written_row.size()) && sink->energy_row(erow.data(), erow.size());
   };
   RunOutcome out;
   try {
     out = integrate(model, is, observer, opt.interrupt);
   } catch (const std::invalid_argument& e) {
     // Bad settings come from <simulation> (or the command line): point at the element when known.
-    SourceLocation where{spec.file, 0};
-    for (const auto& c : spec.root.children)
-      if (c.tag == "simulation") where = c.where;
-    throw ModelError(where, e.what());
+    throw ModelError(simulation_where, e.what());
   }
   progress.finish();
   rep.stats = out.stats;
   rep.ok = out.reason == StopReason::Completed;
   rep.message = out.message;
-  if (results) {
-    if (rep.ok) { results->commit(); energy->commit(); }
-    else { results->abandon(out.message); energy->abandon(out.message); }
-    std::ostringstream js;
-    js << "{\n  \"model\": \"" << json_escape(spec.name) << "\",\n  \"status\": \"" << (rep.ok ? "complete" : "partial")
-       << "\",\n  \"stop_reason\": \"" << to_string(out.reason) << "\",\n  \"message\": \"" << json_escape(out.message)
-       << "\",\n  \"t_stop\": " << json_number(out.t_stop) << ",\n  \"integrator\": \"" << json_escape(is.method)
-       << "\",\n  \"accuracy\": " << json_number(is.accuracy) << ",\n  \"events_localized\": " << (is.localize_events ? "true" : "false")
-       << ",\n  \"steps\": " << out.stats.steps << ",\n  \"rhs_evaluations\": " << out.stats.rhs_evaluations
-       << ",\n  \"failed_steps\": " << out.stats.failed_steps << ",\n  \"events\": " << out.stats.events
-       << ",\n  \"wall_seconds\": " << json_number(out.stats.wall_seconds)
-       << ",\n  \"energy_max_relative_residual\": " << json_number(rep.max_relative_residual) << ",\n  \"parameters\": {";
-    bool first = true;
-    for (const auto& [k, v] : built.parameters) { js << (first ? "" : ",") << "\n    \"" << json_escape(k) << "\": " << json_number(v); first = false; }
-    js << "\n  },\n  \"notes\": [";
-    first = true;
-    for (const auto& n : rep.notes) { js << (first ? "" : ",") << "\n    \"" << json_escape(n) << "\""; first = false; }
-    js << "\n  ],\n  \"columns\": [";
-    for (std::size_t k = 0; k < rep.header.size(); ++k)
-      js << (k ? ", " : "") << "{\"name\": \"" << json_escape(rep.header[k]) << "\", \"unit\": \"" << json_escape(rep.units[k]) << "\"}";
-    js << "]\n}\n";
-    write_file_atomic(opt.out_dir + (rep.ok ? "/run.json" : "/run.partial.json"), js.str());
+  rep.stop_reason = to_string(out.reason);
+  rep.t_stop = out.t_stop;
+  if (!sink) return rep;
+  if (sink->failed()) {
+    rep.ok = false;
+    rep.output_failed = true;
+    rep.stop_reason = "write failed";
+    rep.message = sink->error();
+  }
+  const auto h5_attributes = [&] {
+    return std::vector<std::pair<std::string, std::string>>{
+        {"run_json", run_json(rep, spec, opt, rec)}, {"model", spec.name}, {"case", opt.case_name},
+        {"tool_version", DRILLBOND_VERSION}, {"input_sha256", rec.input_sha256}};
+  };
+  if (rep.ok) {
+    OutputSet set;
+    try {
+      rec.files = sink->file_names();
+      sink->finish(set, h5_attributes());
+      if (opt.before_commit) opt.before_commit(rep, set);
+      set.stage_text(opt.out_dir + "/run.json", run_json(rep, spec, opt, rec));
+      set.commit();
+      for (const auto& f : rec.files) rep.files.push_back(opt.out_dir + "/" + f);
+      return rep;
+    } catch (const std::exception& e) {
+      // Nothing has been renamed unless commit() itself failed part-way (reported the same way).
+      set.discard();
+      rep.ok = false;
+      rep.output_failed = true;
+      rep.stop_reason = "write failed";
+      rep.message = e.what();
+    }
+  } else {
+    sink->abandon(rep.message, h5_attributes());
+  }
+  rec.files = {};
+  try {
+    write_file_atomic(opt.out_dir + "/run.partial.json", run_json(rep, spec, opt, rec));
+  } catch (const OutputError& e) {
+    if (!rep.output_failed) {
+      rep.output_failed = true;
+      rep.message += "; " + std::string(e.what());
+    }
   }
   return rep;
 }

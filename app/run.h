@@ -1,7 +1,8 @@
 #pragma once
-// One simulation run of a model (one case): build, integrate, stream results.csv and energy.csv,
-// write run.json. Shared by `simulate` and `sweep`.
+// One simulation run of a model (one case): build, integrate, stream results.csv and energy.csv
+// (or results.h5), write run.json. Shared by `simulate` and `sweep`.
 #include <atomic>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -12,6 +13,9 @@
 
 namespace drillbond::app {
 
+class OutputSet;
+struct RunReport;
+
 struct RunOptions {
   std::map<std::string, double> overrides;
   std::optional<double> t_end, dt_out, accuracy, max_step;
@@ -21,12 +25,26 @@ struct RunOptions {
   bool quiet = false;
   const std::atomic<bool>* interrupt = nullptr;
   std::string label = "simulate";
+  std::string case_name;                // recorded in run.json
+  std::optional<std::string> format;    // "csv" | "h5"; default <simulation format>, else csv
+  std::vector<std::string> probes;      // columns written to the results file (empty: every probe)
+  bool units_in_header = false;         // CSV header cells "name [unit]"
+  // Called after the model is built and before any file is created (validate plots: a throw
+  // leaves the folder untouched).
+  std::function<void(const RunReport&)> on_built;
+  // Called for a complete run whose results files are written and synced but not yet renamed:
+  // stage more files (plots) into the set; they are committed together, run.json last.
+  std::function<void(const RunReport&, OutputSet&)> before_commit;
 };
 
 struct RunReport {
   std::string case_name;
   bool ok = false;
   std::string message;             // why it stopped, when not ok
+  std::string stop_reason;         // to_string(StopReason), or "write failed"
+  double t_stop = 0;
+  bool output_failed = false;      // a results file could not be written (message says why; exit 4)
+  std::vector<std::string> files;  // files committed into the output folder
   IntegratorStats stats;
   std::vector<std::string> header;  // "time", then probe names
   std::vector<std::string> units;   // per column
@@ -38,6 +56,8 @@ struct RunReport {
   xml::SimulationSettings simulation;
 };
 
+// Throws ModelError for a bad model or settings (before any file is written) and OutputError when
+// the output folder cannot be used; a write failure during the run is reported in the RunReport.
 RunReport run_model(const xml::ModelSpec& spec, const RunOptions& options);
 
 // Metric over a column: "max_abs(F_c)", "max(x)", "min(x)", "rms(x)", "final(x)", "mean(x)",

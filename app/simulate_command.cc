@@ -40,8 +40,9 @@ std::map<std::string, double> parse_sets(const std::vector<std::string>& sets) {
 namespace {
 
 struct SimulateArgs {
-  std::string model, out_dir, integrator, case_name;
-  std::vector<std::string> sets;
+  std::string model, out_dir, integrator, case_name, format;
+  std::vector<std::string> sets, probes;
+  bool units_header = false;
   double t_end = 0, dt_out = 0, accuracy = 0, max_step = -1;
   bool no_plots = false, quiet = false, no_events = false;
 };
@@ -54,7 +55,11 @@ void print_report(const RunReport& r, const std::string& dir) {
             << r.stats.wall_seconds << " s\n"
             << "  energy audit: max |residual| / energy scale = " << r.max_relative_residual << "\n";
   for (const auto& n : r.notes) std::cout << "  note: " << n << "\n";
-  if (!dir.empty()) std::cout << "  results: " << dir << "/results.csv" << (r.ok ? "" : ".partial") << "\n";
+  if (!dir.empty()) {
+    const std::string file = r.simulation.format == "h5" ? "/results.h5" : "/results.csv";
+    if (r.output_failed) std::cout << "  results NOT written (previous results kept): " << r.message << "\n";
+    else std::cout << "  results: " << dir << file << (r.ok ? "" : ".partial") << "\n";
+  }
 }
 
 int simulate(const SimulateArgs& a) {
@@ -67,9 +72,15 @@ int simulate(const SimulateArgs& a) {
   if (a.max_step >= 0) base.max_step = a.max_step;
   if (!a.integrator.empty()) base.integrator = a.integrator;
   if (a.no_events) base.events = false;
+  if (!a.format.empty()) base.format = a.format;
+  base.probes = a.probes;
+  base.units_in_header = a.units_header;
   base.quiet = a.quiet;
   base.interrupt = &interrupt_flag();
   const std::string root = a.out_dir.empty() ? "results/" + spec.name : a.out_dir;
+  // Every plot reference is resolved before a run starts (exit 1, nothing written), so a bad
+  // <plot> can no longer fail after the results were replaced.
+  if (!a.no_plots) base.on_built = [&spec](const RunReport& built) { check_plots(spec, built); };
 
   std::vector<const xml::CaseSpec*> cases;
   for (const auto& c : spec.cases)
@@ -80,20 +91,26 @@ int simulate(const SimulateArgs& a) {
     throw ModelError({spec.file, 0}, "no case '" + a.case_name + "' (cases: " + (names.empty() ? "none" : names) + ")");
   }
   std::vector<RunReport> reports;
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings, plot_files;
+  // One run at a time per output folder (a second one is refused, exit 4).
+  create_output_folder(root);
+  const OutputFolderLock lock(root);
   int code = kOk;
   auto one = [&](const xml::CaseSpec* c) {
     RunOptions o = base;
     if (c) o.overrides = xml::case_overrides(spec, *c, base.overrides);
     o.out_dir = c ? root + "/" + c->name : root;
     o.label = c ? c->name : spec.name;
+    o.case_name = c ? c->name : "";
+    plot_files.clear();
+    // Plots are rendered before the results are committed and renamed together with them.
+    if (!a.no_plots)
+      o.before_commit = [&](const RunReport& r, OutputSet& staged) { plot_files = write_run_plots(spec, r, o.out_dir, warnings, staged); };
     auto r = run_model(spec, o);
-    r.case_name = c ? c->name : "";
     print_report(r, o.out_dir);
-    if (!a.no_plots && r.ok) {
-      for (const auto& f : write_run_plots(spec, r, o.out_dir, warnings)) std::cout << "  plot: " << f << "\n";
-    }
-    if (!r.ok) code = interrupt_flag().load() ? kInterrupted : kRunFailed;
+    if (r.ok)
+      for (const auto& f : plot_files) std::cout << "  plot: " << f << "\n";
+    if (!r.ok) code = r.output_failed ? kOutputError : interrupt_flag().load() ? kInterrupted : kRunFailed;
     reports.push_back(std::move(r));
   };
   if (cases.empty()) one(nullptr);
@@ -102,10 +119,19 @@ int simulate(const SimulateArgs& a) {
     one(c);
   }
   if (!a.no_plots && code == kOk && !cases.empty()) {
-    std::filesystem::create_directories(root);
-    for (const auto& f : write_overlay_plots(spec, reports, root, warnings)) std::cout << "plot: " << f << "\n";
+    OutputSet staged;
+    try {
+      const auto files = write_overlay_plots(spec, reports, root, warnings, staged);
+      staged.commit();
+      for (const auto& f : files) std::cout << "plot: " << f << "\n";
+    } catch (const std::exception& e) {
+      staged.discard();
+      std::cerr << "error: overlay plots: " << e.what() << " (previous plots kept)\n";
+      code = kOutputError;
+    }
   }
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  if (code == kOutputError) std::cerr << "error: results could not be written; the previous results were kept\n";
   return code;
 }
 
@@ -123,6 +149,11 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-step", args->max_step, "Maximum step [s] (0 = none)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", args->sets, "Parameter override NAME=VALUE (repeatable)");
   cmd->add_option("--case", args->case_name, "Run only this case");
+  cmd->add_option("--format", args->format, "Results files: csv (results.csv + energy.csv, default) or h5 (results.h5)")
+      ->check(CLI::IsMember({"csv", "h5"}));
+  cmd->add_option("--probes", args->probes, "Write only these probe columns (comma-separated, in this order; time is always first)")
+      ->delimiter(',');
+  cmd->add_flag("--units-header", args->units_header, "CSV header cells as 'name [unit]'");
   cmd->add_flag("--no-plots", args->no_plots, "Do not write plots");
   cmd->add_flag("--no-events", args->no_events, "Do not localise contact events");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");

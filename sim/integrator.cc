@@ -125,6 +125,15 @@ RunContext::RunContext(OdeSystem& system, const IntegratorSettings& settings, co
       m(settings.localize_events ? system.event_count() : 0),
       K(output_interval_count(settings)) {
   last_time = settings.t_start;
+  double scale = 1;
+  for (int e = 0; e <= 17; ++e, scale *= 10) {
+    const double numerator = std::round(settings.dt_out * scale);
+    if (numerator >= 1 && numerator < 9007199254740992.0 && numerator / scale == settings.dt_out) {
+      dt_numerator_ = numerator;
+      dt_scale_ = scale;
+      break;
+    }
+  }
 }
 
 bool RunContext::emit(const double* x) {

@@ -34,6 +34,7 @@ struct SimulationSettings {
   double accuracy = 1e-6;
   double max_step = 0.0;  // 0: no limit
   bool localize_events = true;
+  std::string format = "csv";  // results files: csv (results.csv + energy.csv) or h5 (results.h5)
 };
 
 struct CaseSpec {

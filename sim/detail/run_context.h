@@ -41,7 +41,15 @@ class RunContext {
   }
 
   // --- output schedule ----------------------------------------------------------------------
-  double output_time(long k) const { return k >= K ? set.t_end : set.t_start + static_cast<double>(k) * set.dt_out; }
+  // t_k = t_start + k*dt_out. A decimal dt_out = m / 10^e (m an integer) gives k*m / 10^e, the
+  // double nearest the decimal value (dt_out 0.1: t_3 = 0.3, not 0.30000000000000004), so the
+  // output times print as short decimals.
+  double output_time(long k) const {
+    if (k >= K) return set.t_end;
+    const double km = static_cast<double>(k) * dt_numerator_;
+    if (dt_scale_ > 0 && km < 9007199254740992.0) return set.t_start + km / dt_scale_;
+    return set.t_start + static_cast<double>(k) * set.dt_out;
+  }
   bool outputs_done() const { return next_k_ > K; }
   long next_k() const { return next_k_; }
   double next_output_time() const { return output_time(next_k_); }
@@ -63,6 +71,7 @@ class RunContext {
   double last_time = 0;  // time of the last accepted step (for t_stop)
 
  private:
+  double dt_numerator_ = 0, dt_scale_ = 0;  // dt_out = dt_numerator_ / dt_scale_ (10^e), or scale 0
   long next_k_ = 0;
   bool stopped_ = false;
   RunOutcome outcome_;
