@@ -21,6 +21,9 @@ extern "C" void on_signal(int) { interrupt_flag().store(true); }
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported like a full disk,
+  // instead of killing the process with a core dump.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 std::map<std::string, double> parse_sets(const std::vector<std::string>& sets) {

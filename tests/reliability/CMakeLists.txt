@@ -5,3 +5,11 @@ drillbond_test(reliability_corpus_tests SOURCES corpus_test.cc reliability_util.
 add_dependencies(reliability_corpus_tests drillbond)
 drillbond_test(reliability_run_tests SOURCES run_failure_test.cc reliability_util.cc)
 add_dependencies(reliability_run_tests drillbond)
+# Results on disk: write failures injected with RLIMIT_FSIZE and a tiny tmpfs, refused targets,
+# the output-folder lock, plots checked before the run, run.json, number formatting, HDF5.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+drillbond_test(reliability_results_tests SOURCES results_on_disk_test.cc reliability_util.cc
+  LIBS drillbond_app nlohmann_json::nlohmann_json HDF5::HDF5)
+target_compile_definitions(reliability_results_tests PRIVATE DRILLBOND_TEST_VERSION="${PROJECT_VERSION}")
+add_dependencies(reliability_results_tests drillbond)
