@@ -165,15 +165,26 @@ bool StreamingCsv::row(const double* v, std::size_t n) {
 
 void StreamingCsv::finish() {
   open_ = false;
+  finished_ = true;
   file_.sync_and_close();
 }
 
 void StreamingCsv::abandon(const std::string& reason) {
-  if (!open_) return;
   std::string one_line = reason;  // integrator messages span lines; the marker must stay one comment line
   for (char& c : one_line)
     if (c == '\n' || c == '\r') c = ' ';
-  file_.append("# PARTIAL: " + one_line + "\n");
+  const std::string marker = "# PARTIAL: " + one_line + "\n";
+  if (finished_) {
+    finished_ = false;
+    const int fd = ::open(partial_.c_str(), O_WRONLY | O_APPEND | O_NOFOLLOW | O_CLOEXEC);
+    if (fd >= 0) {
+      (void)!::write(fd, marker.data(), marker.size());
+      ::close(fd);
+    }
+    return;
+  }
+  if (!open_) return;
+  file_.append(marker);
   file_.close_quietly();
   open_ = false;
 }

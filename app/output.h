@@ -62,7 +62,8 @@ class StreamingCsv {
   bool row(const double* values, std::size_t n);
   // Complete: flush, fsync and close; throws OutputError. The rename is the caller's (OutputSet).
   void finish();
-  // Failed or interrupted: keep "<name>.partial" with a last comment line saying why.
+  // Failed or interrupted: keep "<name>.partial" with a last comment line saying why (also
+  // after finish(), when a later step of the commit failed; best effort).
   void abandon(const std::string& reason);
   bool failed() const { return file_.failed(); }
   const std::string& error() const { return file_.error(); }
@@ -72,7 +73,7 @@ class StreamingCsv {
  private:
   std::string final_, partial_;
   CheckedFile file_;
-  bool open_ = true;
+  bool open_ = true, finished_ = false;
   long rows_since_flush_ = 0;
   double last_flush_ = 0;
 };

@@ -295,6 +295,7 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
       rep.output_failed = true;
       rep.stop_reason = "write failed";
       rep.message = e.what();
+      sink->abandon(rep.message, {});
     }
   } else {
     sink->abandon(rep.message, h5_attributes());

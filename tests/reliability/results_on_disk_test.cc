@@ -259,6 +259,28 @@ TEST(ResultsOnDisk, BadPlotIsFoundBeforeTheRunAndReplacesNothing) {
   fs::remove_all(dir);
 }
 
+// A plot that cannot be written after the run (its staging file is a folder, so PLplot fails;
+// or its target is a folder) fails the run with exit 4 before anything is renamed.
+TEST(ResultsOnDisk, PlotWriteFailureAfterTheRunReplacesNothing) {
+  const std::string dir = make_temp_dir("plotfail");
+  const std::string out = dir + "/out";
+  const auto ok = run_drillbond({"simulate", kRlc, "-o", out, "-q"}, dir);
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const auto before = snapshot(out);
+  for (const std::string blocker : {"/charge.partial.svg", "/charge.png"}) {
+    fs::remove(out + blocker);
+    fs::create_directories(out + blocker);
+    const auto r = run_drillbond({"simulate", kRlc, "-o", out, "-q", "--t-end", "5"}, dir);
+    SCOPED_TRACE(r.output);
+    EXPECT_EQ(crash_marker(r), "");
+    EXPECT_EQ(r.exit_code, 4);
+    EXPECT_NE(r.output.find("charge."), std::string::npos) << "the message names the plot file";
+    expect_unchanged(out, before);
+    fs::remove_all(out + blocker);
+  }
+  fs::remove_all(dir);
+}
+
 // --- run.json ------------------------------------------------------------------------------------
 
 std::string sha256sum_of(const std::string& path) {
