@@ -511,4 +511,39 @@ TEST(ResultsOnDisk, Hdf5ResultsEqualTheCsvWithUnitsChunkedAndCompressed) {
   fs::remove_all(dir);
 }
 
+// An interrupted HDF5 run keeps a readable results.h5.partial that says why it stopped.
+TEST(ResultsOnDisk, InterruptedHdf5RunLeavesAReadablePartialFile) {
+  const std::string dir = make_temp_dir("h5int");
+  const std::string bin = drillbond_binary(), out = dir + "/out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open((dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); }
+    execl(bin.c_str(), bin.c_str(), "simulate", kLong.c_str(), "-o", out.c_str(), "--format", "h5", "-q", (char*)nullptr);
+    _exit(127);
+  }
+  for (int i = 0; i < 200 && !fs::exists(out + "/results.h5.partial"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  SCOPED_TRACE(read_file(dir + "/log.txt"));
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out + "/results.h5"));
+  const hid_t f = H5Fopen((out + "/results.h5.partial").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << "the partial HDF5 file is not readable";
+  EXPECT_EQ(h5_string_attribute(f, "status"), "partial");
+  EXPECT_NE(h5_string_attribute(f, "partial_reason").find("interrupted"), std::string::npos);
+  const auto t = h5_column(f, "/results/time"), q = h5_column(f, "/results/q");
+  ASSERT_GT(t.size(), 100u);
+  EXPECT_EQ(q.size(), t.size());
+  for (std::size_t k = 0; k < t.size(); ++k)  // dt_out 0.01: the rows are the decimals k/100
+    if (t[k] != static_cast<double>(k) / 100) { ADD_FAILURE() << "row " << k << ": t = " << t[k]; break; }
+  H5Fclose(f);
+  fs::remove_all(dir);
+}
+
 }  // namespace
