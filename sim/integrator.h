@@ -38,6 +38,7 @@ struct RunOutcome {
 };
 
 // Called at t_k = t_start + k*dt_out, k = 0..K-1, and at t_K = t_end, with the state at that time.
+// A decimal dt_out = m/10^e gives k*dt_out as the double nearest the decimal (k*m)/10^e.
 // Return false to stop the run. The pointer is only valid during the call.
 using Observer = std::function<bool(double t, const double* x)>;
 

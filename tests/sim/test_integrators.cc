@@ -116,7 +116,9 @@ TEST_P(EveryMethod, ExactOutputTimes) {
   const long K = output_interval_count(s);
   ASSERT_EQ(K, 10);
   ASSERT_EQ(samples.size(), static_cast<std::size_t>(K + 1));
-  for (long k = 0; k < K; ++k) EXPECT_EQ(samples[k].t, s.t_start + static_cast<double>(k) * s.dt_out) << k;
+  // t_k is t_start + the double nearest the decimal k*0.1 (k/10), not k times the binary 0.1
+  // (3 * 0.1 = 0.30000000000000004).
+  for (long k = 0; k < K; ++k) EXPECT_EQ(samples[k].t, s.t_start + static_cast<double>(k) / 10.0) << k;
   EXPECT_EQ(samples.back().t, s.t_end);
   // The first sample is the initial state itself.
   EXPECT_EQ(samples[0].x[0], 1.0);
@@ -129,7 +131,7 @@ TEST_P(EveryMethod, ExactOutputTimes) {
   ASSERT_EQ(r.reason, StopReason::Completed) << r.message;
   ASSERT_EQ(samples.size(), 12u);
   for (std::size_t k = 0; k + 1 < samples.size(); ++k)
-    EXPECT_EQ(samples[k].t, s.t_start + static_cast<double>(k) * s.dt_out);
+    EXPECT_EQ(samples[k].t, s.t_start + static_cast<double>(k) / 10.0);
   EXPECT_EQ(samples.back().t, 1.55);
   EXPECT_NEAR(samples.back().x[0], sys.q(1.55 - s.t_start), 1e-3);
 }
