@@ -40,4 +40,8 @@ std::vector<Mode> mechanical_modes(const std::vector<Mode>& modes) {
   return out;
 }
 
+double growth_rate(const Mode& mode) {
+  return mode.kind == ModeKind::Unstable ? mode.eigenvalue.real() : std::nan("");
+}
+
 }  // namespace drillbond::app

@@ -11,4 +11,9 @@ namespace drillbond::app {
 
 std::vector<Mode> mechanical_modes(const std::vector<Mode>& modes);
 
+// The real exponent of an unstable mode: its growing root s1 > 0 [1/s] (the amplitude grows as
+// e^(s1 t)), the quantity plots draw for a mode past buckling instead of a frequency. NaN for
+// every other kind.
+double growth_rate(const Mode& mode);
+
 }  // namespace drillbond::app

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "app/model_metrics.h"
+#include "app/output.h"
 #include "graph/law.h"
 #include "plot/figure.h"
 
@@ -40,22 +42,74 @@ plot::Figure figure_for(const xml::PlotSpec& p, const RunReport& first) {
   return f;
 }
 
+// The plot's window and stroboscopic period for this run (its own parameters).
+struct PlotSampling {
+  TimeWindow window;
+  std::optional<double> period;
+};
+
+PlotSampling sampling_of(const xml::PlotSpec& p, const RunReport& run, std::optional<double> default_from) {
+  PlotSampling s;
+  const std::string what = "plot '" + p.name + "'";
+  s.window = resolve_window(p.from_expr, p.to_expr, default_from, run.parameters, p.where, what);
+  if (!p.sample_period_expr.empty()) {
+    double T = 0;
+    try {
+      T = evaluate_constant_expression(p.sample_period_expr, run.parameters);
+    } catch (const std::invalid_argument& e) {
+      throw ModelError(p.where, what + ": sample_period=\"" + p.sample_period_expr + "\": " + e.what());
+    }
+    if (!(T > 0) || !std::isfinite(T))
+      throw ModelError(p.where, what + ": sample_period must be a positive time, got " + format_double(T) + " s");
+    s.period = T;
+  }
+  return s;
+}
+
+// " [t ≥ 40 s]", " [every 0.6 s, 40 s ≤ t ≤ 80 s]": the title says what part of the run is drawn.
+std::string sampling_note(const PlotSampling& s) {
+  std::string w;
+  const bool lo = std::isfinite(s.window.from), hi = std::isfinite(s.window.to);
+  if (lo && hi) w = format_double(s.window.from) + " s ≤ t ≤ " + format_double(s.window.to) + " s";
+  else if (lo) w = "t ≥ " + format_double(s.window.from) + " s";
+  else if (hi) w = "t ≤ " + format_double(s.window.to) + " s";
+  std::string note = s.period ? "t = k·" + format_double(*s.period) + " s" : "";
+  if (!w.empty()) note += (note.empty() ? "" : ", ") + w;
+  return note.empty() ? note : " [" + note + "]";
+}
+
+// x and y of one series over the plot's window, or their values at t = k·period.
+void fill_series(plot::Series& s, const std::vector<double>& time, const std::vector<double>& x, const std::vector<double>& y,
+                 const PlotSampling& sampling) {
+  if (sampling.period) {
+    for (double t : strobe_times(time, *sampling.period, sampling.window)) {
+      s.x.push_back(sample_at(time, x, t));
+      s.y.push_back(sample_at(time, y, t));
+    }
+    return;
+  }
+  const auto r = window_samples(time, sampling.window);
+  s.x.assign(x.begin() + static_cast<std::ptrdiff_t>(r.first), x.begin() + static_cast<std::ptrdiff_t>(r.last));
+  s.y.assign(y.begin() + static_cast<std::ptrdiff_t>(r.first), y.begin() + static_cast<std::ptrdiff_t>(r.last));
+}
+
 }  // namespace
 
 std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunReport& run, const std::string& dir,
-                                         std::vector<std::string>& warnings) {
+                                         std::vector<std::string>& warnings, std::optional<double> default_from) {
   std::vector<std::string> files;
   for (const auto& p : spec.plots) {
     if (p.cases == "all") continue;
     if (!p.cases.empty() && p.cases != run.case_name) continue;
     auto f = figure_for(p, run);
+    const auto sampling = sampling_of(p, run, default_from);
     if (!run.case_name.empty()) f.title += " (" + run.case_name + ")";
+    f.title += sampling_note(sampling);
     for (const auto& y : p.y) {
       plot::Series s;
       s.label = y;
-      s.style = style_of(p);
-      s.x = column(run, p.x, p);
-      s.y = column(run, y, p);
+      s.style = sampling.period ? plot::Series::Style::Points : style_of(p);
+      fill_series(s, column(run, "time", p), column(run, p.x, p), column(run, y, p), sampling);
       f.series.push_back(std::move(s));
     }
     auto r = plot::write_figure(f, dir + "/" + p.name);
@@ -66,21 +120,24 @@ std::vector<std::string> write_run_plots(const xml::ModelSpec& spec, const RunRe
 }
 
 std::vector<std::string> write_overlay_plots(const xml::ModelSpec& spec, const std::vector<RunReport>& runs,
-                                             const std::string& dir, std::vector<std::string>& warnings) {
+                                             const std::string& dir, std::vector<std::string>& warnings,
+                                             std::optional<double> default_from) {
   std::vector<std::string> files;
   if (runs.empty()) return files;
   for (const auto& p : spec.plots) {
     if (p.cases != "all") continue;
     auto f = figure_for(p, runs.front());
-    for (const auto& run : runs)
+    f.title += sampling_note(sampling_of(p, runs.front(), default_from));
+    for (const auto& run : runs) {
+      const auto sampling = sampling_of(p, run, default_from);
       for (const auto& y : p.y) {
         plot::Series s;
         s.label = p.y.size() == 1 ? run.case_name : run.case_name + ": " + y;
-        s.style = style_of(p);
-        s.x = column(run, p.x, p);
-        s.y = column(run, y, p);
+        s.style = sampling.period ? plot::Series::Style::Points : style_of(p);
+        fill_series(s, column(run, "time", p), column(run, p.x, p), column(run, y, p), sampling);
         f.series.push_back(std::move(s));
       }
+    }
     auto r = plot::write_figure(f, dir + "/" + p.name);
     files.insert(files.end(), r.files.begin(), r.files.end());
     warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());

@@ -130,7 +130,7 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   return rep;
 }
 
-double evaluate_metric(const RunReport& run, const std::string& expr) {
+double evaluate_metric(const RunReport& run, const std::string& expr, const TimeWindow& window) {
   const auto open = expr.find('('), close = expr.rfind(')');
   if (open == std::string::npos || close != expr.size() - 1)
     throw std::invalid_argument("metric '" + expr + "' is not of the form function(column)");
@@ -141,16 +141,12 @@ double evaluate_metric(const RunReport& run, const std::string& expr) {
     for (const auto& h : run.header) cols += (cols.empty() ? "" : ", ") + h;
     throw std::invalid_argument("metric '" + expr + "': no column '" + col + "' (columns: " + cols + ")");
   }
-  const auto& v = run.columns[static_cast<std::size_t>(it - run.header.begin())];
-  if (v.empty()) return std::nan("");
-  if (fn == "max_abs") { double m = 0; for (double x : v) m = std::max(m, std::fabs(x)); return m; }
-  if (fn == "max") return *std::max_element(v.begin(), v.end());
-  if (fn == "min") return *std::min_element(v.begin(), v.end());
-  if (fn == "final") return v.back();
-  if (fn == "mean") { double s = 0; for (double x : v) s += x; return s / static_cast<double>(v.size()); }
-  if (fn == "rms") { double s = 0; for (double x : v) s += x * x; return std::sqrt(s / static_cast<double>(v.size())); }
-  if (fn == "count_rising") { double c = 0; for (std::size_t k = 1; k < v.size(); ++k) if (v[k - 1] <= 0 && v[k] > 0) ++c; return c; }
-  throw std::invalid_argument("metric '" + expr + "': unknown function '" + fn + "' (max_abs, max, min, final, mean, rms, count_rising)");
+  if (run.columns.empty()) return std::nan("");
+  try {
+    return window_metric(fn, run.columns.front(), run.columns[static_cast<std::size_t>(it - run.header.begin())], window);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("metric '" + expr + "': " + e.what());
+  }
 }
 
 }  // namespace drillbond::app

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/time_window.h"
 #include "sim/integrator.h"
 #include "xml/model_file.h"
 
@@ -40,9 +41,9 @@ struct RunReport {
 
 RunReport run_model(const xml::ModelSpec& spec, const RunOptions& options);
 
-// Metric over a column: "max_abs(F_c)", "max(x)", "min(x)", "rms(x)", "final(x)", "mean(x)",
-// "count_rising(x)" (number of 0 -> positive transitions, e.g. of in_contact). Throws
-// std::invalid_argument naming the unknown function or column.
-double evaluate_metric(const RunReport& run, const std::string& expression);
+// Metric over a column's samples inside the window (default: every sample): "max_abs(F_c)",
+// "rms(F_c)", "count_rising(in_contact)", "rate_rising(in_contact)", ... (window_metric_functions()).
+// Throws std::invalid_argument naming the unknown function or column.
+double evaluate_metric(const RunReport& run, const std::string& expression, const TimeWindow& window = {});
 
 }  // namespace drillbond::app

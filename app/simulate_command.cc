@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/model_metrics.h"
 #include "app/output.h"
 #include "app/plots.h"
 #include "app/run.h"
@@ -43,6 +44,7 @@ struct SimulateArgs {
   std::string model, out_dir, integrator, case_name;
   std::vector<std::string> sets;
   double t_end = 0, dt_out = 0, accuracy = 0, max_step = -1;
+  std::optional<double> from;
   bool no_plots = false, quiet = false, no_events = false;
 };
 
@@ -59,6 +61,7 @@ void print_report(const RunReport& r, const std::string& dir) {
 
 int simulate(const SimulateArgs& a) {
   const auto spec = xml::parse_file(a.model);
+  check_model_metrics(spec);
   RunOptions base;
   base.overrides = parse_sets(a.sets);
   if (a.t_end > 0) base.t_end = a.t_end;
@@ -81,6 +84,7 @@ int simulate(const SimulateArgs& a) {
   }
   std::vector<RunReport> reports;
   std::vector<std::string> warnings;
+  std::string all_metrics = "case,metric,value,unit,from,to,expression\n";
   int code = kOk;
   auto one = [&](const xml::CaseSpec* c) {
     RunOptions o = base;
@@ -90,8 +94,21 @@ int simulate(const SimulateArgs& a) {
     auto r = run_model(spec, o);
     r.case_name = c ? c->name : "";
     print_report(r, o.out_dir);
+    if (r.ok && !spec.metrics.empty()) {
+      const auto values = evaluate_model_metrics(spec, r, a.from);
+      const std::string table = metrics_csv(values);
+      write_file_atomic(o.out_dir + "/metrics.csv", table);
+      for (const auto& v : values)
+        std::cout << "  metric " << v.name << " = " << format_double(v.value) << (v.unit.empty() ? "" : " " + v.unit) << "\n";
+      std::cout << "  metrics: " << o.out_dir << "/metrics.csv\n";
+      for (std::size_t pos = table.find('\n') + 1; pos < table.size();) {  // every row, after the header
+        const auto nl = table.find('\n', pos);
+        all_metrics += r.case_name + "," + table.substr(pos, nl - pos + 1);
+        pos = nl + 1;
+      }
+    }
     if (!a.no_plots && r.ok) {
-      for (const auto& f : write_run_plots(spec, r, o.out_dir, warnings)) std::cout << "  plot: " << f << "\n";
+      for (const auto& f : write_run_plots(spec, r, o.out_dir, warnings, a.from)) std::cout << "  plot: " << f << "\n";
     }
     if (!r.ok) code = interrupt_flag().load() ? kInterrupted : kRunFailed;
     reports.push_back(std::move(r));
@@ -101,9 +118,13 @@ int simulate(const SimulateArgs& a) {
     if (code != kOk) break;
     one(c);
   }
+  if (code == kOk && !cases.empty() && !spec.metrics.empty()) {
+    write_file_atomic(root + "/metrics.csv", all_metrics);
+    std::cout << "metrics of every case: " << root << "/metrics.csv\n";
+  }
   if (!a.no_plots && code == kOk && !cases.empty()) {
     std::filesystem::create_directories(root);
-    for (const auto& f : write_overlay_plots(spec, reports, root, warnings)) std::cout << "plot: " << f << "\n";
+    for (const auto& f : write_overlay_plots(spec, reports, root, warnings, a.from)) std::cout << "plot: " << f << "\n";
   }
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
   return code;
@@ -123,6 +144,9 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-step", args->max_step, "Maximum step [s] (0 = none)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", args->sets, "Parameter override NAME=VALUE (repeatable)");
   cmd->add_option("--case", args->case_name, "Run only this case");
+  cmd->add_option("--from", args->from,
+                  "Start [s] of the window for <metric>s and <plot>s without their own from= (steady state after a "
+                  "transient); default: the whole run");
   cmd->add_flag("--no-plots", args->no_plots, "Do not write plots");
   cmd->add_flag("--no-events", args->no_events, "Do not localise contact events");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");

@@ -19,9 +19,11 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/model_metrics.h"
 #include "app/output.h"
 #include "app/progress.h"
 #include "app/run.h"
+#include "graph/law.h"
 #include "plot/figure.h"
 #include "sim/linear_analysis.h"
 #include "xml/model_file.h"
@@ -66,10 +68,7 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-const std::vector<std::string>& metric_functions() {
-  static const std::vector<std::string> f{"max_abs", "max", "min", "rms", "final", "mean", "count_rising"};
-  return f;
-}
+const std::vector<std::string>& metric_functions() { return window_metric_functions(); }
 
 // The unit attribute of a top-level <parameter name="...">, or "".
 std::string parameter_unit(const xml::ModelSpec& spec, const std::string& name) {
@@ -90,6 +89,7 @@ std::string with_unit(const std::string& name, const std::string& unit) {
 struct PointResult {
   std::vector<std::string> cells;  // the CSV row
   std::vector<double> y;           // frequencies (modes) or metric values (simulate), for the plots
+  std::vector<double> growth;      // modes: growth rate of each unstable mode (NaN otherwise), for the plots
   bool partial = false;
 };
 
@@ -203,10 +203,20 @@ int run_sweep(const SweepOptions& o) {
   // and the probe names and units are known for the header.
   std::vector<Metric> metrics = o.metrics;
   std::vector<std::string> metric_units;
+  std::vector<double> reference_lines;
+  TimeWindow window;
+  if (o.from) window.from = *o.from;
   {
     xml::BuildOptions bo;
     bo.overrides = overrides_for(points.empty() ? 0 : points.front());
     const auto b = xml::build(spec, bo);
+    for (const auto& e : o.vlines) {
+      try {
+        reference_lines.push_back(evaluate_constant_expression(e, b.parameters));
+      } catch (const std::invalid_argument& ex) {
+        throw CLI::ValidationError("--vline", "'" + e + "': " + ex.what());
+      }
+    }
     std::vector<std::string> cols{"time"}, units{"s"};
     cols.insert(cols.end(), b.probe_names.begin(), b.probe_names.end());
     units.insert(units.end(), b.probe_units.begin(), b.probe_units.end());
@@ -225,7 +235,7 @@ int run_sweep(const SweepOptions& o) {
           throw CLI::ValidationError("--metric", "metric '" + m.name + "=" + m.expression + "': no column '" + col +
                                                      "' (columns: " + list + ")");
         }
-        metric_units.push_back(fn == "count_rising" ? "" : units[static_cast<std::size_t>(it - cols.begin())]);
+        metric_units.push_back(metric_unit(fn, units[static_cast<std::size_t>(it - cols.begin())]));
       }
     }
   }
@@ -259,6 +269,7 @@ int run_sweep(const SweepOptions& o) {
       const auto n = static_cast<std::size_t>(o.modes);
       for (std::size_t k = 0; k < n; ++k) {
         pr.y.push_back(k < md.size() ? md[k].frequency_hz : std::nan(""));
+        pr.growth.push_back(k < md.size() ? growth_rate(md[k]) : std::nan(""));
         pr.cells.push_back(k < md.size() ? format_double(md[k].frequency_hz) : "");
       }
       for (std::size_t k = 0; k < n; ++k) pr.cells.push_back(k < md.size() ? format_double(md[k].damping_ratio) : "");
@@ -272,7 +283,7 @@ int run_sweep(const SweepOptions& o) {
       const auto rep = run_model(spec, ro);
       if (!rep.ok && interrupt_flag().load()) return std::nullopt;  // cut short by Ctrl-C: not a result
       for (const auto& m : metrics) {
-        const double v = evaluate_metric(rep, m.expression);
+        const double v = evaluate_metric(rep, m.expression, window);
         pr.y.push_back(v);
         pr.cells.push_back(cell(v));
       }
@@ -363,7 +374,15 @@ int run_sweep(const SweepOptions& o) {
     const auto& r = o.ranges.front();
     std::vector<double> x;
     for (std::size_t j = 0; j < points.size(); ++j) x.push_back(grid_point(o.ranges, points[j])[0]);
-    const std::string xl = with_unit(r.name, parameter_unit(spec, r.name));
+    std::string xl = with_unit(r.name, parameter_unit(spec, r.name));
+    // Name the dashed reference lines on the x axis (the plots draw them unlabelled).
+    for (std::size_t k = 0; k < reference_lines.size(); ++k) {
+      std::ostringstream v;
+      v.precision(6);
+      v << reference_lines[k];
+      const std::string unit = parameter_unit(spec, o.vlines[k]);
+      xl += (k ? ", " : "; dashed: ") + o.vlines[k] + " = " + v.str() + (unit.empty() ? "" : " " + unit);
+    }
     auto series_of = [&](std::size_t k) {
       plot::Series s;
       s.x = x;
@@ -372,35 +391,68 @@ int run_sweep(const SweepOptions& o) {
       return s;
     };
     auto any_finite = [](const std::vector<double>& v) { return std::any_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); }); };
+    auto keep = [&](const plot::WriteResult& w) {
+      files.insert(files.end(), w.files.begin(), w.files.end());
+      warnings.insert(warnings.end(), w.warnings.begin(), w.warnings.end());
+    };
     if (modes) {
+      // Oscillatory modes as frequencies; a mode past buckling has no frequency, only a real
+      // exponent, so it leaves the frequency panel and is drawn as its growth rate below.
       plot::Figure f;
       f.title = "Natural frequencies vs " + r.name;
       f.x_label = xl;
       f.y_label = "frequency [Hz]";
+      f.vertical_lines = reference_lines;
+      plot::Figure g = f;
+      g.title = "Unstable modes: growth rate s₁ (amplitude ∝ exp(s₁ t)) vs " + r.name;
+      g.y_label = "growth rate s₁ [1/s]";
       for (std::size_t k = 0; k < static_cast<std::size_t>(o.modes); ++k) {
         auto s = series_of(k);
         s.label = "mode " + std::to_string(k + 1);
+        plot::Series u = s;
+        u.label += " (unstable)";
+        u.style = plot::Series::Style::Points;
+        for (std::size_t j = 0; j < results.size(); ++j) {
+          u.y[j] = results[j]->growth[k];
+          if (std::isfinite(u.y[j])) s.y[j] = std::nan("");
+        }
         if (any_finite(s.y)) f.series.push_back(std::move(s));
+        if (any_finite(u.y)) g.series.push_back(std::move(u));
       }
-      if (!f.series.empty()) {
-        auto w = plot::write_figure(f, o.out_dir + "/sweep_frequencies");
-        files.insert(files.end(), w.files.begin(), w.files.end());
-        warnings.insert(warnings.end(), w.warnings.begin(), w.warnings.end());
+      if (!g.series.empty()) {
+        if (g.series.size() == 1) g.title = g.series.front().label + ": growth rate s₁ (amplitude ∝ exp(s₁ t))";
+        double top = 0;
+        for (const auto& u : g.series)
+          for (double v : u.y)
+            if (std::isfinite(v)) top = std::max(top, v);
+        g.y_range = std::make_pair(0.0, top > 0 ? 1.05 * top : 1.0);  // from zero: the exponent is born at the buckling load
+        // Same x axis in both panels, so the buckling load lines up.
+        double lo = x.front(), hi = x.front();
+        for (double v : x) { lo = std::min(lo, v); hi = std::max(hi, v); }
+        for (double v : reference_lines) { lo = std::min(lo, v); hi = std::max(hi, v); }
+        if (hi > lo) f.x_range = g.x_range = std::make_pair(lo - 0.02 * (hi - lo), hi + 0.02 * (hi - lo));
+        plot::MultiPanel m{"Modes vs " + r.name, {f, g}, 1};
+        keep(plot::write_panels(m, o.out_dir + "/sweep_frequencies"));
+      } else if (!f.series.empty()) {
+        keep(plot::write_figure(f, o.out_dir + "/sweep_frequencies"));
       }
     } else {
+      plot::MultiPanel all{"Metrics vs " + r.name, {}, 1};
       for (std::size_t k = 0; k < metrics.size(); ++k) {
         plot::Figure f;
-        f.title = metrics[k].name + " vs " + r.name;
+        f.title = metrics[k].name + " vs " + r.name + (o.from ? " [t ≥ " + format_double(*o.from) + " s]" : "");
         f.x_label = xl;
         f.y_label = with_unit(metrics[k].name, metric_units[k]);
+        f.vertical_lines = reference_lines;
         auto s = series_of(k);
         s.label = metrics[k].name;
         if (!any_finite(s.y)) continue;
         f.series.push_back(std::move(s));
-        auto w = plot::write_figure(f, o.out_dir + "/sweep_" + metrics[k].name);
-        files.insert(files.end(), w.files.begin(), w.files.end());
-        warnings.insert(warnings.end(), w.warnings.begin(), w.warnings.end());
+        keep(plot::write_figure(f, o.out_dir + "/sweep_" + metrics[k].name));
+        all.panels.push_back(std::move(f));
       }
+      // Every metric in one figure, stacked over the shared swept axis.
+      if (all.panels.size() > 1) keep(plot::write_panels(all, o.out_dir + "/sweep_metrics"));
     }
   }
   if (!o.quiet) {

@@ -36,6 +36,8 @@ struct SweepOptions {
   int modes = 5;
   bool quiet = false;
   bool plots = true;
+  std::optional<double> from;       // simulate: metrics over the samples with t >= from (steady state)
+  std::vector<std::string> vlines;  // reference lines on the plots: expressions of the model's parameters
 };
 
 // Point index -> value of each range (row-major, first range slowest).

@@ -1,6 +1,7 @@
 // sweep (parameter grids, shardable) and merge (shard files -> one table). See docs/cli.md.
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "app/commands.h"
 #include "app/sweep.h"
@@ -11,7 +12,8 @@ namespace {
 
 struct SweepArgs {
   std::string model, out_dir, analysis = "modes", shard;
-  std::vector<std::string> ranges, metrics, sets;
+  std::vector<std::string> ranges, metrics, sets, vlines;
+  std::optional<double> from;
   unsigned threads = 0;
   int modes = 5;
   bool quiet = false, no_plots = false;
@@ -41,12 +43,16 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
     cmd->add_option("--analysis", a->analysis, "modes (linearise at the initial state) or simulate (integrate and measure)")
         ->check(CLI::IsMember({"modes", "simulate"}));
     cmd->add_option("--metric", a->metrics,
-                    "simulate: NAME=FUNCTION(column), FUNCTION one of max_abs, max, min, rms, final, mean, count_rising "
-                    "(repeatable; default max_abs of every probe)")
+                    "simulate: NAME=FUNCTION(column), FUNCTION one of max_abs, max, min, rms, final, mean, count_rising, "
+                    "rate_rising, fraction_positive (repeatable; default max_abs of every probe)")
         ->check(validator("NAME=FUNC(column)", [](const std::string& s) {
           std::string n, e;
           return parse_metric(s, n, e);
         }));
+    cmd->add_option("--from", a->from, "simulate: evaluate the metrics over the samples with t >= T [s] (steady state)");
+    cmd->add_option("--vline", a->vlines,
+                    "Reference line on the sweep plots at an expression of the model's parameters, e.g. a buckling "
+                    "load (repeatable)");
     cmd->add_option("-j,--jobs", a->threads, "Worker threads (default: number of hardware threads)")->check(CLI::PositiveNumber);
     cmd->add_option("--shard", a->shard, "Run only shard K of N: the points with index % N == K-1 (1 <= K <= N)")
         ->check(validator("K/N", [](const std::string& s) {
@@ -68,6 +74,9 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
       o.modes = a->modes;
       o.quiet = a->quiet;
       o.plots = !a->no_plots;
+      o.from = a->from;
+      o.vlines = a->vlines;
+      if (o.from && o.analysis != "simulate") throw CLI::ValidationError("--from", "--from goes with --analysis simulate");
       for (const auto& s : a->ranges) {
         SweepRange r;
         if (auto e = parse_range(s, r); !e.empty()) throw CLI::ValidationError("--range", e);

@@ -440,9 +440,11 @@ class Painter {
         if (s.style != Series::Style::Line) {
             std::size_t total = 0;
             for (const auto& part : parts) total += part.x.size();
-            // LinePoints: at most ~25 markers per series so the line stays visible.
-            const std::size_t every =
-                s.style == Series::Style::LinePoints ? std::max<std::size_t>(1, (total + 24) / 25) : 1;
+            // LinePoints: a marker on every point up to 60 points (sweeps: each computed point
+            // shows), beyond that at most ~25 markers per series so the line stays visible.
+            const std::size_t every = s.style == Series::Style::LinePoints && total > 60
+                                          ? std::max<std::size_t>(1, (total + 24) / 25)
+                                          : 1;
             const Marker m = kMarkers[index % kMarkers.size()];
             const double r = s.style == Series::Style::Points ? 0.75 : 0.95;
             std::size_t k = 0;

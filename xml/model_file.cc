@@ -36,7 +36,9 @@ const std::vector<TagSchema>& schemas() {
       {"simulation", {}, {"t_end", "dt_out", "integrator", "accuracy", "max_step", "events"}},
       {"case", {"name"}, {"description"}},
       {"set", {"name", "value"}, {}},
-      {"plot", {"name", "y"}, {"x", "title", "x_label", "y_label", "cases", "equal_aspect", "hline", "vline", "style"}},
+      {"plot", {"name", "y"}, {"x", "title", "x_label", "y_label", "cases", "equal_aspect", "hline", "vline", "style",
+                                   "from", "to", "sample_period"}},
+      {"metric", {"name", "value"}, {"from", "to", "unit", "description"}},
   };
   return s;
 }
@@ -135,7 +137,7 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
   if (spec.root.tag != "model")
     throw ModelError(spec.root.where, "the root element is <" + spec.root.tag + ">, expected <model name=\"...\">");
   check_attributes(spec.root, false);
-  check_children(spec.root, {"parameter", "element", "bond", "component", "connect", "port", "probe", "simulation", "case", "plot"});
+  check_children(spec.root, {"parameter", "element", "bond", "component", "connect", "port", "probe", "simulation", "case", "plot", "metric"});
   spec.name = spec.root.attributes.at("name").value;
   if (spec.name.empty()) throw ModelError(spec.root.where, "<model> has an empty name");
   std::set<std::string> names;
@@ -173,12 +175,32 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
         throw ModelError(c.where, "<plot> '" + p.name + "': style must be line, points or linepoints (got '" + p.style + "')");
       get("hline", hl);
       get("vline", vl);
+      get("from", p.from_expr);
+      get("to", p.to_expr);
+      get("sample_period", p.sample_period_expr);
       p.hline_exprs = split_list(hl, ',');
       p.vline_exprs = split_list(vl, ',');
       for (const auto& q : spec.plots)
         if (q.name == p.name) throw ModelError(c.where, "plot '" + p.name + "' defined twice");
       if (p.y.empty()) throw ModelError(c.where, "<plot> '" + p.name + "' has no y series");
       spec.plots.push_back(p);
+    } else if (c.tag == "metric") {
+      MetricSpec m;
+      m.where = c.where;
+      m.name = c.attributes.at("name").value;
+      m.expression = c.attributes.at("value").value;
+      auto get = [&](const char* k, std::string& out) { if (auto it = c.attributes.find(k); it != c.attributes.end()) out = it->second.value; };
+      get("from", m.from_expr);
+      get("to", m.to_expr);
+      get("unit", m.unit);
+      const auto open = m.expression.find('(');
+      if (m.name.empty() || m.name == "case") throw ModelError(c.where, "<metric> needs a name other than '' and 'case'");
+      if (open == std::string::npos || open == 0 || m.expression.back() != ')' || open + 2 > m.expression.size() - 1)
+        throw ModelError(c.where, "<metric> '" + m.name + "': value must be FUNCTION(column), e.g. rate_rising(in_contact); got '" +
+                                      m.expression + "'");
+      for (const auto& q : spec.metrics)
+        if (q.name == m.name) throw ModelError(c.where, "metric '" + m.name + "' defined twice");
+      spec.metrics.push_back(m);
     } else if (c.tag == "simulation") {
       if (++simulations > 1) throw ModelError(c.where, "more than one <simulation>");
     } else if (c.tag == "probe") {

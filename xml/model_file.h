@@ -52,6 +52,17 @@ struct PlotSpec {
   std::string style = "line";      // line | points | linepoints
   std::vector<double> hlines, vlines;  // reference lines (expressions of parameters, evaluated)
   std::vector<std::string> hline_exprs, vline_exprs;
+  // Time window (expressions of parameters; empty = the whole run; `simulate --from` gives the
+  // default start) and stroboscopic sampling once per sample_period (Poincaré sections).
+  std::string from_expr, to_expr, sample_period_expr;
+  SourceLocation where;
+};
+
+// <metric name value [from] [to] [unit]>: a number measured on a complete run, written to
+// metrics.csv; value is FUNCTION(column) (docs/xml-reference.md).
+struct MetricSpec {
+  std::string name, expression, unit;
+  std::string from_expr, to_expr;  // window (expressions of parameters); empty = open
   SourceLocation where;
 };
 
@@ -62,6 +73,7 @@ struct ModelSpec {
   std::vector<std::pair<std::string, Attribute>> parameters;  // in file order
   std::vector<CaseSpec> cases;
   std::vector<PlotSpec> plots;
+  std::vector<MetricSpec> metrics;
   std::vector<std::string> probe_names;
 };
 
