@@ -353,3 +353,145 @@ TEST_F(AppTest, BadCommandLinesAndModels) {
   EXPECT_NE(u.err.find("WOB"), std::string::npos) << u.err;
   EXPECT_FALSE(fs::exists(dir_ / "out/sweep.csv"));
 }
+
+namespace {
+
+// A mass driven from rest by F = A cos(W t): v(t) = A/(M W) sin(W t) exactly (5 Hz, period 0.2 s),
+// and a separate source G = A cos(W t) + A/2, positive for |W t mod 2 pi| < 2 pi/3 (2/3 of the time).
+const char* kForcedMass = R"xml(<model name="forced">
+  <parameter name="M" value="2" unit="kg"/>
+  <parameter name="A" value="3" unit="N"/>
+  <parameter name="W" value="2*pi*5" unit="rad/s"/>
+  <parameter name="T" value="2*pi/W" unit="s"/>
+  <parameter name="T0" value="0.5" unit="s"/>
+  <element id="F" type="Se" value="A*cos(W*t)"/>
+  <element id="m" type="I" inertance="M"/>
+  <element id="j" type="1"/>
+  <bond from="F" to="j"/><bond from="j" to="m"/>
+  <element id="G" type="Se" value="A*cos(W*t) + A/2"/>
+  <element id="r" type="R" resistance="1"/>
+  <element id="j2" type="1"/>
+  <bond from="G" to="j2"/><bond from="j2" to="r"/>
+  <probe name="v" element="m" quantity="flow" unit="m/s"/>
+  <probe name="g" element="G" quantity="effort" unit="N"/>
+  <simulation t_end="1.9" dt_out="0.001" integrator="rk-merson" accuracy="1e-10"/>
+  <metric name="rises" value="count_rising(v)" from="T0" to="1.5"/>
+  <metric name="rise_rate" value="rate_rising(v)" from="T0" to="1.5"/>
+  <metric name="v_rms" value="rms(v)" from="T0" to="1.5"/>
+  <metric name="g_positive" value="fraction_positive(g)" from="T0" to="1.5"/>
+  <metric name="rises_default" value="count_rising(v)"/>
+  <metric name="v_peak" value="max_abs(v)" unit="m/s"/>
+  <plot name="section" x="v" y="g" from="T0" sample_period="T"/>
+  <plot name="window" y="v" from="T0" to="1"/>
+</model>
+)xml";
+
+}  // namespace
+
+TEST_F(AppTest, SteadyStateMetricsOverAWindow) {
+  write("f.xml", kForcedMass);
+  const auto r = run("simulate " + p("f.xml") + " -q -o " + p("out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::map<std::string, std::map<std::string, std::string>> m;
+  for (const auto& row : read_csv(dir_ / "out/metrics.csv")) m[row.at("metric")] = row;
+  ASSERT_EQ(m.size(), 6u);
+  const double amp = 3.0 / (2 * 2 * M_PI * 5);
+  // Upward zero crossings of sin(W t) in (0.5, 1.5]: t = 0.6, 0.8, 1.0, 1.2, 1.4.
+  EXPECT_EQ(m["rises"].at("value"), "5");
+  EXPECT_EQ(std::stod(m["rise_rate"].at("value")), 5.0);
+  EXPECT_EQ(m["rise_rate"].at("unit"), "1/s");
+  EXPECT_EQ(m["rises"].at("from"), "0.5");
+  EXPECT_EQ(m["rises"].at("to"), "1.5");
+  // 1001 samples over 5 whole periods: sum of sin^2 = 1000/2, the closing sample sin(15 pi) = 0.
+  EXPECT_NEAR(std::stod(m["v_rms"].at("value")), amp * std::sqrt(500.0 / 1001.0), 1e-7 * amp);
+  EXPECT_EQ(m["v_rms"].at("unit"), "m/s");
+  // g > 0 for 2/3 of the time; on the samples 500..1500 exactly: count them from g's definition.
+  double positive = 0;
+  for (int k = 500; k <= 1500; ++k) positive += 3 * std::cos(2 * M_PI * 5 * k * 1e-3) + 1.5 > 0 ? 1 : 0;
+  EXPECT_NEAR(positive / 1001, 2.0 / 3.0, 3.0 / 1001);  // sanity of the count: within 3 samples of 2/3
+  EXPECT_NEAR(std::stod(m["g_positive"].at("value")), positive / 1001, 1e-12);
+  // The whole run [0, 1.9]: t = 0 (from v = 0), 0.2, ..., 1.8.
+  EXPECT_EQ(m["rises_default"].at("value"), "10");
+  EXPECT_EQ(m["rises_default"].at("from"), "");
+  EXPECT_NEAR(std::stod(m["v_peak"].at("value")), amp, 1e-7 * amp);
+  EXPECT_TRUE(fs::exists(dir_ / "out/section.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/window.svg"));
+
+  // --from starts the window of the metrics without their own from: (0.5, 1.9] has 7 rises.
+  ASSERT_EQ(run("simulate " + p("f.xml") + " --from 0.5 --no-plots -q -o " + p("from")).code, 0);
+  for (const auto& row : read_csv(dir_ / "from/metrics.csv")) {
+    if (row.at("metric") == "rises_default") EXPECT_EQ(row.at("value"), "7");
+    if (row.at("metric") == "rises") EXPECT_EQ(row.at("value"), "5");  // its own window wins
+  }
+
+  // The sweep's --from and the new functions: rate of rises in [0.5, 1.9] = 7 / 1.4 s for any A.
+  const auto s = run("sweep " + p("f.xml") + " --analysis simulate --range A=1:3:3 --from 0.5 --metric 'rate=rate_rising(v)' "
+                     "--metric 'peak=max_abs(v)' --vline T0 -q -j 2 -o " + p("sweep"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  const auto rows = read_csv(dir_ / "sweep/sweep.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  for (const auto& row : rows) {
+    EXPECT_NEAR(std::stod(row.at("rate")), 7.0 / 1.4, 1e-12);
+    EXPECT_NEAR(std::stod(row.at("peak")), std::stod(row.at("A")) / (2 * 2 * M_PI * 5), 1e-7);
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "sweep/sweep_metrics.svg"));  // both metrics in one figure
+}
+
+TEST_F(AppTest, BadMetricsAndWindowsNameFileAndLine) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string t = kForcedMass;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  write("fn.xml", with("value=\"rms(v)\"", "value=\"median(v)\""));
+  auto r = run("simulate " + p("fn.xml") + " -q -o " + p("a"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("fn.xml:20"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown function 'median'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "a/results.csv"));  // checked before any run
+
+  write("col.xml", with("value=\"rms(v)\"", "value=\"rms(speed)\""));
+  r = run("simulate " + p("col.xml") + " -q -o " + p("b"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("col.xml:20"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no column 'speed'"), std::string::npos) << r.err;
+
+  write("win.xml", with("from=\"T0\" to=\"1\"", "from=\"1\" to=\"T0\""));
+  r = run("simulate " + p("win.xml") + " -q -o " + p("c"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("win.xml:25"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("plot 'window'"), std::string::npos) << r.err;
+
+  write("per.xml", with("sample_period=\"T\"", "sample_period=\"-T\""));
+  r = run("simulate " + p("per.xml") + " -q -o " + p("d"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("per.xml:24"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sample_period must be a positive time"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "d/results.csv"));  // the run's results are kept
+
+  write("form.xml", with("value=\"rms(v)\"", "value=\"rms\""));
+  r = run("simulate " + p("form.xml") + " -q -o " + p("e"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("form.xml:20"), std::string::npos) << r.err;
+}
+
+TEST_F(AppTest, ModesSweepPastBucklingDrawsAGrowthRate) {
+  // K < 0 from the third point on: the mode has a real exponent s1 = sqrt(-K/M) (no damping).
+  write("ms.xml", kMassSpring);
+  const auto r = run("sweep " + p("ms.xml") + " --range K=100:-100:4 --analysis modes --vline 0 -q -o " + p("out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv(dir_ / "out/sweep.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].at("kind1"), "oscillatory");
+  EXPECT_EQ(rows[3].at("kind1"), "unstable");
+  const auto svg = slurp(dir_ / "out/sweep_frequencies.svg");
+  // Two panels (frequency, growth rate): the growth-rate title is in the file (PLplot writes
+  // text as character references, so look for "growth" spelled that way).
+  std::string growth;
+  for (char c : std::string("growth")) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "&#x%x;", static_cast<unsigned>(c));
+    growth += buf;
+  }
+  EXPECT_NE(svg.find(growth), std::string::npos);
+}
