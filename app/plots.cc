@@ -66,15 +66,15 @@ PlotSampling sampling_of(const xml::PlotSpec& p, const RunReport& run, std::opti
   return s;
 }
 
-// " [t ≥ 40 s]", " [every 0.6 s, 40 s ≤ t ≤ 80 s]": the title says what part of the run is drawn.
+// " [t ≥ 40 s]", " [t = k·0.6 s ≥ 40 s]": the title says what part of the run is drawn.
 std::string sampling_note(const PlotSampling& s) {
-  std::string w;
   const bool lo = std::isfinite(s.window.from), hi = std::isfinite(s.window.to);
-  if (lo && hi) w = format_double(s.window.from) + " s ≤ t ≤ " + format_double(s.window.to) + " s";
-  else if (lo) w = "t ≥ " + format_double(s.window.from) + " s";
-  else if (hi) w = "t ≤ " + format_double(s.window.to) + " s";
-  std::string note = s.period ? "t = k·" + format_double(*s.period) + " s" : "";
-  if (!w.empty()) note += (note.empty() ? "" : ", ") + w;
+  const std::string t = s.period ? "t = k·" + format_double(*s.period) + " s" : "t";
+  std::string note;
+  if (lo && hi) note = format_double(s.window.from) + " s ≤ " + t + " ≤ " + format_double(s.window.to) + " s";
+  else if (lo) note = t + " ≥ " + format_double(s.window.from) + " s";
+  else if (hi) note = t + " ≤ " + format_double(s.window.to) + " s";
+  else if (s.period) note = t;
   return note.empty() ? note : " [" + note + "]";
 }
 

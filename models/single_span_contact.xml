@@ -71,6 +71,7 @@
   <metric name="contact_fraction" value="fraction_positive(in_contact)" from="T_ss"/>
   <metric name="max_w" value="max(w_c)" from="T_ss"/>
   <metric name="min_w" value="min(w_c)" from="T_ss"/>
+  <metric name="w_amplitude_late" value="max_abs(w_c)" from="2*T_ss" description="forced amplitude once the release has decayed"/>
   <!-- The whole run, transient included -->
   <metric name="impacts_all" value="count_rising(in_contact)"/>
   <metric name="peak_force_all" value="max_abs(F_c)"/>
@@ -85,9 +86,10 @@
   <plot name="force_position" to="10" x="w_c" y="F_c" title="Contact force vs position of the string" vline="clearance, -clearance" style="points"/>
   <plot name="phase_plane" x="w_c" y="v_c" title="Phase plane at the contact point" vline="clearance, -clearance"/>
   <plot name="phase_planes" x="w_c" y="v_c" cases="all" title="Phase planes below and above buckling" vline="clearance, -clearance"/>
-  <plot name="steady_time_force" y="F_c" from="T_ss" to="T_ss + 10" title="Steady-state contact force"/>
+  <plot name="steady_time_displacement" y="w_c" from="T_ss" to="T_ss + 10" title="Steady-state displacement" hline="clearance, -clearance"/>
+  <plot name="steady_time_force" y="F_c" cases="wob350" from="T_ss" to="T_ss + 10" title="Steady-state contact force"/>
   <plot name="steady_phase_plane" x="w_c" y="v_c" from="T_ss" title="Steady-state phase plane" vline="clearance, -clearance"/>
-  <plot name="poincare" x="w_c" y="v_c" from="T_ss" sample_period="T_forcing" title="Poincaré section, once per revolution" vline="clearance, -clearance"/>
+  <plot name="poincare" x="w_c" y="v_c" from="T_ss" sample_period="T_forcing" title="Poincaré section" vline="clearance, -clearance"/>
   <plot name="steady_phase_planes" x="w_c" y="v_c" cases="all" from="T_ss" title="Steady-state phase planes" vline="clearance, -clearance"/>
   <plot name="poincare_sections" x="w_c" y="v_c" cases="all" from="T_ss" sample_period="T_forcing" title="Poincaré sections" vline="clearance, -clearance"/>
 </model>
