@@ -347,7 +347,8 @@ class Painter {
         if (!f.x_label.empty())
             p_.mtex("b", (1.6 + kTickText * 1.25) / kLabelText + 1.25, 0.5, 0.5, escape(f.x_label).c_str());
         if (!f.y_label.empty())
-            p_.mtex("l", (1.8 + ay.max_label_width(kTickText) + 1.8) / kLabelText + 0.6, 0.5, 0.5,
+            // + 0.95 line: the label's descenders ("p", "_", "[") face the tick labels.
+            p_.mtex("l", (1.8 + ay.max_label_width(kTickText) + 1.8) / kLabelText + 0.95, 0.5, 0.5,
                     escape(f.y_label).c_str());
         if (has_title) {
             p_.schr(kTitleText * s_, 1.0);
