@@ -1,6 +1,8 @@
 #include "app/plots.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 
 #include "app/model_metrics.h"
 #include "app/output.h"

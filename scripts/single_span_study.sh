@@ -11,6 +11,8 @@ start=$(date +%s)
 configure_build build -DDRILLBOND_BUILD_TESTS=OFF -DDRILLBOND_BUILD_BENCH=OFF
 cmake --build build -j"$(nproc)" --target drillbond
 built=$(date +%s)
+stamp=$(mktemp)  # plots older than this are left over from earlier runs: not copied to the docs
+trap 'rm -f "$stamp"' EXIT
 
 B=./build/app/drillbond
 M=models/single_span_contact.xml
@@ -35,7 +37,7 @@ for A in 1e-6 1e-9; do $B simulate $M --accuracy $A --no-plots -o $R/accuracy_$A
 if [[ "${1:-}" == "--update-docs" ]]; then
   D=docs/img/single-span
   for c in wob150 wob350; do
-    for f in $R/$c/*.png; do cp "$f" "$D/${c}_$(basename "$f")"; done
+    find "$R/$c" -maxdepth 1 -name '*.png' -newer "$stamp" | while read -r f; do cp "$f" "$D/${c}_$(basename "$f")"; done
   done
   cp $R/phase_planes.png $R/steady_phase_planes.png $R/poincare_sections.png $D/
   cp $R/modes_vs_wob/sweep_frequencies.png $D/frequency_vs_wob.png
