@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/model_metrics.h"
 #include "app/output.h"
 #include "app/plots.h"
 #include "app/run.h"
@@ -47,6 +48,7 @@ struct SimulateArgs {
   std::vector<std::string> sets, probes;
   bool units_header = false;
   double t_end = 0, dt_out = 0, accuracy = 0, max_step = -1;
+  std::optional<double> from;
   bool no_plots = false, quiet = false, no_events = false;
 };
 
@@ -67,6 +69,7 @@ void print_report(const RunReport& r, const std::string& dir) {
 
 int simulate(const SimulateArgs& a) {
   const auto spec = xml::parse_file(a.model);
+  check_model_metrics(spec);
   RunOptions base;
   base.overrides = parse_sets(a.sets);
   if (a.t_end > 0) base.t_end = a.t_end;
@@ -83,7 +86,11 @@ int simulate(const SimulateArgs& a) {
   const std::string root = a.out_dir.empty() ? "results/" + spec.name : a.out_dir;
   // Every plot reference is resolved before a run starts (exit 1, nothing written), so a bad
   // <plot> can no longer fail after the results were replaced.
-  if (!a.no_plots) base.on_built = [&spec](const RunReport& built) { check_plots(spec, built); };
+  base.on_built = [&spec, &a](const RunReport& built) {
+    for (const auto& m : spec.metrics)
+      resolve_window(m.from_expr, m.to_expr, a.from, built.parameters, m.where, "metric '" + m.name + "'");
+    if (!a.no_plots) check_plots(spec, built);
+  };
 
   std::vector<const xml::CaseSpec*> cases;
   for (const auto& c : spec.cases)
@@ -95,6 +102,7 @@ int simulate(const SimulateArgs& a) {
   }
   std::vector<RunReport> reports;
   std::vector<std::string> warnings, plot_files;
+  std::string all_metrics = "case,metric,value,unit,from,to,expression\n";
   // One run at a time per output folder (a second one is refused, exit 4).
   create_output_folder(root);
   const OutputFolderLock lock(root);
@@ -106,11 +114,29 @@ int simulate(const SimulateArgs& a) {
     o.label = c ? c->name : spec.name;
     o.case_name = c ? c->name : "";
     plot_files.clear();
-    // Plots are rendered before the results are committed and renamed together with them.
-    if (!a.no_plots)
-      o.before_commit = [&](const RunReport& r, OutputSet& staged) { plot_files = write_run_plots(spec, r, o.out_dir, warnings, staged); };
+    std::string metrics_table;
+    // Metrics and plots are made before the results are committed and renamed together with them.
+    o.before_commit = [&](const RunReport& r, OutputSet& staged) {
+      if (!spec.metrics.empty()) {
+        const auto values = evaluate_model_metrics(spec, r, a.from);
+        metrics_table = metrics_csv(values);
+        staged.stage_text(o.out_dir + "/metrics.csv", metrics_table);
+        for (const auto& v : values)
+          std::cout << "  metric " << v.name << " = " << format_double(v.value) << (v.unit.empty() ? "" : " " + v.unit)
+                    << "\n";
+      }
+      if (!a.no_plots) plot_files = write_run_plots(spec, r, o.out_dir, warnings, staged, a.from);
+    };
     auto r = run_model(spec, o);
     print_report(r, o.out_dir);
+    if (r.ok && !metrics_table.empty()) {
+      std::cout << "  metrics: " << o.out_dir << "/metrics.csv\n";
+      for (std::size_t pos = metrics_table.find('\n') + 1; pos < metrics_table.size();) {  // every row, after the header
+        const auto nl = metrics_table.find('\n', pos);
+        all_metrics += r.case_name + "," + metrics_table.substr(pos, nl - pos + 1);
+        pos = nl + 1;
+      }
+    }
     if (r.ok)
       for (const auto& f : plot_files) std::cout << "  plot: " << f << "\n";
     if (!r.ok) code = r.output_failed ? kOutputError : interrupt_flag().load() ? kInterrupted : kRunFailed;
@@ -121,10 +147,14 @@ int simulate(const SimulateArgs& a) {
     if (code != kOk) break;
     one(c);
   }
+  if (code == kOk && !cases.empty() && !spec.metrics.empty()) {
+    write_file_atomic(root + "/metrics.csv", all_metrics);
+    std::cout << "metrics of every case: " << root << "/metrics.csv\n";
+  }
   if (!a.no_plots && code == kOk && !cases.empty()) {
     OutputSet staged;
     try {
-      const auto files = write_overlay_plots(spec, reports, root, warnings, staged);
+      const auto files = write_overlay_plots(spec, reports, root, warnings, staged, a.from);
       staged.commit();
       for (const auto& f : files) std::cout << "plot: " << f << "\n";
     } catch (const std::exception& e) {
@@ -157,6 +187,9 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--probes", args->probes, "Write only these probe columns (comma-separated, in this order; time is always first)")
       ->delimiter(',');
   cmd->add_flag("--units-header", args->units_header, "CSV header cells as 'name [unit]'");
+  cmd->add_option("--from", args->from,
+                  "Start [s] of the window for <metric>s and <plot>s without their own from= (steady state after a "
+                  "transient); default: the whole run");
   cmd->add_flag("--no-plots", args->no_plots, "Do not write plots");
   cmd->add_flag("--no-events", args->no_events, "Do not localise contact events");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");

@@ -347,7 +347,8 @@ class Painter {
         if (!f.x_label.empty())
             p_.mtex("b", (1.6 + kTickText * 1.25) / kLabelText + 1.25, 0.5, 0.5, escape(f.x_label).c_str());
         if (!f.y_label.empty())
-            p_.mtex("l", (1.8 + ay.max_label_width(kTickText) + 1.8) / kLabelText + 0.6, 0.5, 0.5,
+            // + 0.95 line: the label's descenders ("p", "_", "[") face the tick labels.
+            p_.mtex("l", (1.8 + ay.max_label_width(kTickText) + 1.8) / kLabelText + 0.95, 0.5, 0.5,
                     escape(f.y_label).c_str());
         if (has_title) {
             p_.schr(kTitleText * s_, 1.0);
@@ -440,9 +441,11 @@ class Painter {
         if (s.style != Series::Style::Line) {
             std::size_t total = 0;
             for (const auto& part : parts) total += part.x.size();
-            // LinePoints: at most ~25 markers per series so the line stays visible.
-            const std::size_t every =
-                s.style == Series::Style::LinePoints ? std::max<std::size_t>(1, (total + 24) / 25) : 1;
+            // LinePoints: a marker on every point up to 60 points (sweeps: each computed point
+            // shows), beyond that at most ~25 markers per series so the line stays visible.
+            const std::size_t every = s.style == Series::Style::LinePoints && total > 60
+                                          ? std::max<std::size_t>(1, (total + 24) / 25)
+                                          : 1;
             const Marker m = kMarkers[index % kMarkers.size()];
             const double r = s.style == Series::Style::Points ? 0.75 : 0.95;
             std::size_t k = 0;
