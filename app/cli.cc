@@ -22,6 +22,10 @@ int run_cli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kUsage;
+  } catch (const xml::CommandLineSettingError& e) {
+    // A usage error like CLI11's own (the message starts with the option at fault), exit 2.
+    std::cerr << e.what() << "\nRun with --help for more information.\n";
+    return kUsage;
   } catch (const ModelError& e) {
     std::cerr << e.what() << "\n";
     return kModelError;

@@ -4,6 +4,8 @@
 
 #include <atomic>
 
+#include "xml/model_file.h"
+
 namespace drillbond::app {
 
 // Exit codes (docs/cli.md): 0 ok, 1 bad model or input, 2 bad command line, 3 run failed
@@ -17,7 +19,8 @@ void add_simulate_command(CLI::App& app, int& exit_code);
 void add_inspect_commands(CLI::App& app, int& exit_code);  // equations, modes, dot, components, integrators
 void add_sweep_commands(CLI::App& app, int& exit_code);    // sweep, merge
 
-// "NAME=VALUE" pairs from --set; throws CLI::ValidationError.
-std::map<std::string, double> parse_sets(const std::vector<std::string>& sets);
+// "NAME=VALUE" pairs from --set, in order; VALUE may use the model's parameters and earlier --set
+// names. Throws CLI::ValidationError.
+std::map<std::string, double> parse_sets(const std::vector<std::string>& sets, const xml::ModelSpec& spec);
 
 }  // namespace drillbond::app

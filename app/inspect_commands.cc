@@ -29,10 +29,11 @@ struct ModelArgs {
 };
 
 xml::BuiltModel build_from(const ModelArgs& a, bool audit = true) {
+  const auto spec = xml::parse_file(a.model);
   xml::BuildOptions o;
-  o.overrides = parse_sets(a.sets);
+  o.overrides = parse_sets(a.sets, spec);
   o.compile.energy_audit = audit;
-  return xml::build(xml::parse_file(a.model), o);
+  return xml::build(spec, o);
 }
 
 void add_model_args(CLI::App* cmd, ModelArgs& a) {
@@ -58,11 +59,12 @@ std::vector<int> parse_orders(const std::string& s) {
 // Distinct oscillatory frequencies [Hz] of a model linearised at its initial state (the two lateral
 // planes give equal pairs, split slightly by a drive torque: values within 1e-3 relative are merged).
 std::vector<double> distinct_frequencies(const ModelArgs& a, const std::map<std::string, double>& extra) {
+  const auto spec = xml::parse_file(a.model);
   xml::BuildOptions o;
-  o.overrides = parse_sets(a.sets);
+  o.overrides = parse_sets(a.sets, spec);
   for (const auto& [k, v] : extra) o.overrides[k] = v;
   o.compile.energy_audit = false;
-  auto b = xml::build(xml::parse_file(a.model), o);
+  auto b = xml::build(spec, o);
   Eigen::VectorXd x0(static_cast<Eigen::Index>(b.model->state_size()));
   b.model->initial_state(x0.data());
   std::vector<double> f;

@@ -27,17 +27,12 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   RunReport rep;
   xml::BuildOptions bo;
   bo.overrides = opt.overrides;
+  bo.simulation = opt.simulation;
   auto built = xml::build(spec, bo);
   auto& model = *built.model;
   rep.notes = built.notes;
   rep.parameters = built.parameters;
-  auto sim = built.simulation;
-  if (opt.t_end) sim.t_end = *opt.t_end;
-  if (opt.dt_out) sim.dt_out = *opt.dt_out;
-  if (opt.accuracy) sim.accuracy = *opt.accuracy;
-  if (opt.max_step) sim.max_step = *opt.max_step;
-  if (opt.integrator) sim.integrator = *opt.integrator;
-  if (opt.events) sim.localize_events = *opt.events;
+  const auto& sim = built.simulation;
   rep.simulation = sim;
 
   IntegratorSettings is;
@@ -94,11 +89,14 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   try {
     out = integrate(model, is, observer, opt.interrupt);
   } catch (const std::invalid_argument& e) {
-    // Bad settings come from <simulation> (or the command line): point at the element when known.
-    SourceLocation where{spec.file, 0};
-    for (const auto& c : spec.root.children)
-      if (c.tag == "simulation") where = c.where;
-    throw ModelError(where, e.what());
+    // The settings were validated when built; what is left is the integrator name (the catalogue
+    // lives in sim/): blame the option or the attribute that named it.
+    using S = xml::SimulationSetting;
+    if (sim.from_command_line.count(S::Integrator)) throw xml::CommandLineSettingError(std::string("--integrator: ") + e.what());
+    const auto it = sim.in_file.find(S::Integrator);
+    throw ModelError(it != sim.in_file.end() ? it->second : sim.simulation_element.known() ? sim.simulation_element
+                                                                                         : SourceLocation{spec.file, 0},
+                     e.what());
   }
   progress.finish();
   rep.stats = out.stats;

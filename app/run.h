@@ -14,9 +14,7 @@ namespace drillbond::app {
 
 struct RunOptions {
   std::map<std::string, double> overrides;
-  std::optional<double> t_end, dt_out, accuracy, max_step;
-  std::optional<std::string> integrator;
-  std::optional<bool> events;
+  xml::SimulationOverrides simulation;  // command-line settings, validated with the file's
   std::string out_dir;      // empty: keep results in memory only
   bool quiet = false;
   const std::atomic<bool>* interrupt = nullptr;

@@ -117,7 +117,7 @@ std::string parse_range(const std::string& text, SweepRange& out) {
   if (!parse_number(parts[1], r.stop)) return "range '" + text + "': STOP '" + parts[1] + "' is not a number";
   if (!parse_integer(parts[2], r.count)) return "range '" + text + "': COUNT '" + parts[2] + "' is not an integer";
   if (r.count < 1) return "range '" + text + "': COUNT must be at least 1";
-  if (r.count > 10000000) return "range '" + text + "': COUNT is too large";
+  if (r.count > static_cast<long>(kMaxGridPoints)) return "range '" + text + "': COUNT is too large";
   out = r;
   return {};
 }
@@ -147,15 +147,25 @@ std::string parse_metric(const std::string& text, std::string& name, std::string
     for (const auto& f : fs) list += (list.empty() ? "" : ", ") + f;
     return "metric '" + text + "': unknown function '" + fn + "' (" + list + ")";
   }
+  if (const auto problem = xml::output_name_problem(text.substr(0, eq)); !problem.empty())
+    return "metric '" + text + "': the name " + problem + " (it is a CSV column and a plot file name)";
   name = text.substr(0, eq);
   expression = text.substr(eq + 1);
   return {};
 }
 
 std::size_t grid_size(const std::vector<SweepRange>& ranges) {
-  std::size_t n = 1;
-  for (const auto& r : ranges) n *= static_cast<std::size_t>(r.count);
-  return n;
+  // Multiplied in floating point first: a product of counts can overflow std::size_t (and wrap to 0).
+  double n = 1;
+  std::string factors;
+  for (const auto& r : ranges) {
+    n *= static_cast<double>(r.count);
+    factors += (factors.empty() ? "" : " x ") + std::to_string(r.count);
+  }
+  if (n > static_cast<double>(kMaxGridPoints))
+    throw CLI::ValidationError("--range", "the grid has " + factors + " = " + format_double(n) + " points, more than " +
+                                              std::to_string(kMaxGridPoints) + "; split the sweep into smaller grids");
+  return static_cast<std::size_t>(n);
 }
 
 std::vector<double> grid_point(const std::vector<SweepRange>& ranges, std::size_t index) {
@@ -185,7 +195,7 @@ int run_sweep(const SweepOptions& o) {
   if (o.modes < 1) throw CLI::ValidationError("--modes", "must be at least 1");
 
   const auto spec = xml::parse_file(o.model);
-  const auto base = parse_sets(o.sets);
+  const auto base = parse_sets(o.sets, spec);
   const std::size_t total = grid_size(o.ranges);
   std::vector<std::size_t> points;
   for (std::size_t i = static_cast<std::size_t>(o.shard_k - 1); i < total; i += static_cast<std::size_t>(o.shard_n)) points.push_back(i);
@@ -415,10 +425,27 @@ int run_sweep(const SweepOptions& o) {
   return kOk;
 }
 
+namespace {
+
+// A cell of a sweep row: `status` and `kindN` columns hold words, every other column a number
+// (or nothing: a mode the model lacks, a metric over no samples).
+bool valid_sweep_cell(const std::string& column, const std::string& cell) {
+  if (column == "status") return cell == "complete" || cell == "partial";
+  if (column.rfind("kind", 0) == 0 && column.size() > 4 && column.find_first_not_of("0123456789", 4) == std::string::npos)
+    return cell.empty() || cell == "oscillatory" || cell == "overdamped" || cell == "unstable" || cell == "neutral";
+  if (cell.empty()) return true;
+  char* end = nullptr;
+  std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size();
+}
+
+}  // namespace
+
 std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::string& out, std::vector<std::string>* warnings) {
   if (files.empty()) throw std::runtime_error("merge: no input files");
   std::string header;
   std::string header_file;
+  std::vector<std::string> columns;
   std::map<long, std::pair<std::string, std::string>> rows;  // point -> (line, file)
   for (const auto& f : files) {
     std::ifstream in(f);
@@ -428,20 +455,37 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
     long line_no = 0;
     while (std::getline(in, line)) {
       ++line_no;
+      // getline stops at the end of the file without a newline only on a cut-off last line.
+      const bool unterminated = in.eof();
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty() || line[0] == '#') continue;
+      const std::string where = f + ":" + std::to_string(line_no) + ": ";
+      if (unterminated)
+        throw std::runtime_error(where + "the last line has no newline: the file was cut off (a truncated row)");
       if (!have_header) {
         have_header = true;
         h = line;
         if (split(h).front() != "point") throw std::runtime_error(f + ": the first column is not 'point' (not a sweep file?)");
-        if (header_file.empty()) { header = h; header_file = f; }
+        if (header_file.empty()) { header = h; header_file = f; columns = split(h); }
         else if (h != header)
           throw std::runtime_error("header of " + f + " differs from the header of " + header_file + ":\n  " + h + "\n  " + header);
         continue;
       }
+      const auto cells = split(line);
+      if (cells.size() != columns.size())
+        throw std::runtime_error(where + "the row has " + std::to_string(cells.size()) + " cells, the header " +
+                                 std::to_string(columns.size()) + " (a truncated or damaged row)");
       long p = 0;
-      if (!parse_integer(split(line).front(), p) || p < 0)
-        throw std::runtime_error(f + ":" + std::to_string(line_no) + ": the point column is not a non-negative integer");
+      if (!parse_integer(cells.front(), p) || p < 0 || p >= static_cast<long>(kMaxGridPoints))
+        throw std::runtime_error(where + "the point column '" + cells.front() +
+                                 "' is not a point number of a sweep grid (an integer from 0 to " +
+                                 std::to_string(kMaxGridPoints - 1) + ")");
+      for (std::size_t k = 1; k < cells.size(); ++k)
+        if (!valid_sweep_cell(columns[k], cells[k]))
+          throw std::runtime_error(where + "column '" + columns[k] + "' holds '" + cells[k] + "', not " +
+                                   (columns[k] == "status" ? "complete or partial"
+                                    : columns[k].rfind("kind", 0) == 0 ? "a mode kind"
+                                                                       : "a number"));
       const auto [it, inserted] = rows.emplace(p, std::make_pair(line, f));
       if (!inserted)
         throw std::runtime_error("point " + std::to_string(p) + " appears twice: in " + it->second.second + " and in " + f);
@@ -449,18 +493,20 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
     if (!have_header) throw std::runtime_error(f + ": empty file (no header)");
   }
   std::string text = header + "\n";
+  // Gaps are counted, and only the first 20 listed: a gap can be millions of points long.
   std::vector<long> missing;
-  long expect = 0;
+  long missing_count = 0, expect = 0;
   for (const auto& [p, v] : rows) {
-    for (; expect < p; ++expect) missing.push_back(expect);
+    missing_count += p - expect;
+    for (long k = expect; k < p && missing.size() < 20; ++k) missing.push_back(k);
     expect = p + 1;
     text += v.first + "\n";
   }
-  if (!missing.empty()) {
+  if (missing_count > 0) {
     std::string list;
-    for (std::size_t k = 0; k < missing.size() && k < 20; ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
-    if (missing.size() > 20) list += ", ...";
-    const std::string w = std::to_string(missing.size()) + " point" + (missing.size() == 1 ? "" : "s") +
+    for (std::size_t k = 0; k < missing.size(); ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
+    if (missing_count > static_cast<long>(missing.size())) list += ", ...";
+    const std::string w = std::to_string(missing_count) + " point" + (missing_count == 1 ? "" : "s") +
                           " missing between 0 and " + std::to_string(rows.rbegin()->first) + ": " + list;
     if (warnings) warnings->push_back(w);
     else std::cerr << "warning: " << w << "\n";

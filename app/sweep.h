@@ -38,8 +38,12 @@ struct SweepOptions {
   bool plots = true;
 };
 
+// The largest grid a sweep runs (and the bound on point numbers merge accepts).
+inline constexpr std::size_t kMaxGridPoints = 10000000;
+
 // Point index -> value of each range (row-major, first range slowest).
 std::vector<double> grid_point(const std::vector<SweepRange>& ranges, std::size_t index);
+// Number of points; throws CLI::ValidationError (--range) above kMaxGridPoints.
 std::size_t grid_size(const std::vector<SweepRange>& ranges);
 
 // Runs the sweep; returns an ExitCode. Throws ModelError / std::exception for bad models.

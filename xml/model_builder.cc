@@ -25,6 +25,48 @@ struct Scope {
   std::set<std::string> elements;               // local ids of raw elements
 };
 
+double evaluate_attribute(const Attribute& a, const std::map<std::string, double>& params, const std::string& what) {
+  try {
+    return evaluate_constant_expression(a.value, params);
+  } catch (const std::invalid_argument& e) {
+    throw ModelError(a.where, what + ": " + e.what());
+  }
+}
+
+SimulationSettings evaluate_simulation(const ModelSpec& spec, const std::map<std::string, double>& params,
+                                       const SimulationOverrides& command_line) {
+  SimulationSettings sim;
+  sim.model_file = spec.file;
+  using S = SimulationSetting;
+  for (const auto& c : spec.root.children) {
+    if (c.tag != "simulation") continue;
+    sim.simulation_element = c.where;
+    auto number = [&](S which, double& out) {
+      const auto it = c.attributes.find(attribute_name(which));
+      if (it == c.attributes.end()) return;
+      out = evaluate_attribute(it->second, params, std::string("simulation ") + attribute_name(which));
+      sim.in_file[which] = it->second.where;
+    };
+    number(S::TEnd, sim.t_end);
+    number(S::DtOut, sim.dt_out);
+    number(S::Accuracy, sim.accuracy);
+    number(S::MaxStep, sim.max_step);
+    if (const auto it = c.attributes.find("integrator"); it != c.attributes.end()) {
+      sim.integrator = it->second.value;
+      sim.in_file[S::Integrator] = it->second.where;
+    }
+    if (const auto it = c.attributes.find("events"); it != c.attributes.end()) {
+      const auto& a = it->second;
+      if (a.value != "on" && a.value != "off") throw ModelError(a.where, "simulation events must be 'on' or 'off'");
+      sim.localize_events = a.value == "on";
+      sim.in_file[S::Events] = a.where;
+    }
+  }
+  apply_overrides(sim, command_line);
+  validate(sim);
+  return sim;
+}
+
 class Builder {
  public:
   Builder(const BuildOptions& options) : options_(options) {}
@@ -36,7 +78,7 @@ class Builder {
     add_model(top, options_.overrides, true, stack);
     BuiltModel out;
     out.parameters = top.params;
-    out.simulation = simulation(top);
+    out.simulation = evaluate_simulation(spec, top.params, options_.simulation);
     out.probe_names = probe_names_;
     out.probe_units = probe_units_;
     out.notes = notes_;
@@ -46,11 +88,7 @@ class Builder {
 
  private:
   double number(const Scope& s, const Attribute& a, const std::string& what) const {
-    try {
-      return evaluate_constant_expression(a.value, s.params);
-    } catch (const std::invalid_argument& e) {
-      throw ModelError(a.where, what + ": " + e.what());
-    }
+    return evaluate_attribute(a, s.params, what);
   }
 
   static const Attribute* attr(const Node& n, const char* name) {
@@ -388,28 +426,6 @@ class Builder {
     return "";
   }
 
-  SimulationSettings simulation(const Scope& s) const {
-    SimulationSettings sim;
-    for (const auto& c : s.spec->root.children) {
-      if (c.tag != "simulation") continue;
-      if (const auto* a = attr(c, "t_end")) sim.t_end = number(s, *a, "simulation t_end");
-      if (const auto* a = attr(c, "dt_out")) sim.dt_out = number(s, *a, "simulation dt_out");
-      if (const auto* a = attr(c, "accuracy")) sim.accuracy = number(s, *a, "simulation accuracy");
-      if (const auto* a = attr(c, "max_step")) sim.max_step = number(s, *a, "simulation max_step");
-      if (const auto* a = attr(c, "integrator")) sim.integrator = a->value;
-      if (const auto* a = attr(c, "events")) {
-        if (a->value != "on" && a->value != "off") throw ModelError(a->where, "simulation events must be 'on' or 'off'");
-        sim.localize_events = a->value == "on";
-      }
-      if (!(sim.t_end > 0)) throw ModelError(c.where, "simulation t_end must be > 0");
-      if (!(sim.dt_out > 0)) throw ModelError(c.where, "simulation dt_out must be > 0");
-      if (sim.t_end / sim.dt_out > 1e8) throw ModelError(c.where, "simulation would write more than 1e8 output rows; increase dt_out");
-      if (!(sim.accuracy > 0 && sim.accuracy < 1)) throw ModelError(c.where, "simulation accuracy must be in (0, 1)");
-      if (sim.max_step < 0) throw ModelError(c.where, "simulation max_step must be >= 0");
-    }
-    return sim;
-  }
-
   const BuildOptions& options_;
   BondGraph graph_;
   std::vector<ProbeSpec> probes_;
@@ -422,14 +438,24 @@ class Builder {
 
 BuiltModel build(const ModelSpec& spec, const BuildOptions& options) { return Builder(options).run(spec); }
 
+std::map<std::string, double> parameter_values(const ModelSpec& spec, const std::map<std::string, double>& overrides) {
+  std::map<std::string, double> params;
+  for (const auto& [name, value] : spec.parameters) {
+    if (auto it = overrides.find(name); it != overrides.end()) params[name] = it->second;
+    else params[name] = evaluate_attribute(value, params, "parameter '" + name + "'");
+  }
+  return params;
+}
+
+SimulationSettings simulation_settings(const ModelSpec& spec, const std::map<std::string, double>& overrides,
+                                       const SimulationOverrides& command_line) {
+  return evaluate_simulation(spec, parameter_values(spec, overrides), command_line);
+}
+
 std::map<std::string, double> case_overrides(const ModelSpec& spec, const CaseSpec& c, const std::map<std::string, double>& base) {
   std::map<std::string, double> out = base;
   // Case values may use the model's parameters (at their defaults or --set values).
-  std::map<std::string, double> params;
-  for (const auto& [name, value] : spec.parameters) {
-    if (auto it = base.find(name); it != base.end()) params[name] = it->second;
-    else params[name] = evaluate_constant_expression(value.value, params);
-  }
+  const auto params = parameter_values(spec, base);
   for (const auto& [name, expr] : c.sets) {
     if (!params.count(name)) {
       std::string list;

@@ -3,6 +3,8 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -110,6 +112,43 @@ std::vector<std::string> split_list(const std::string& s, char sep) {
   return out;
 }
 
+// Names an expression gives a meaning of its own: law inputs (q, p, f, e and the field ports q1..,
+// p1.., f1..), time t, the constants and the functions. A parameter of that name would be bound
+// as a constant in its place and silently change the law.
+std::string reserved_meaning(const std::string& name) {
+  static const std::set<std::string> functions = {
+      "sin",  "cos",   "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "log2", "log10",
+      "log",  "ln",    "exp", "sqrt", "sign", "rint", "abs",  "min",  "max",  "sum",   "avg",   "pos",   "step", "clamp"};
+  if (name == "t") return "the time in laws and sources";
+  if (name == "q" || name == "p") return "the state input of a C or I law";
+  if (name == "f" || name == "e") return "the flow / effort input of an R law";
+  if (name.size() > 1 && (name[0] == 'q' || name[0] == 'p' || name[0] == 'f') &&
+      name.find_first_not_of("0123456789", 1) == std::string::npos)
+    return "a port input of a C-, I- or R-field law";
+  if (name == "pi" || name == "_pi" || name == "_e") return "a built-in constant";
+  if (functions.count(name)) return "a built-in function";
+  return {};
+}
+
+void check_parameter_name(const std::string& name, const SourceLocation& where) {
+  const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                          std::all_of(name.begin(), name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!identifier)
+    throw ModelError(where, "parameter name '" + name +
+                                "' is not a name expressions can use: letters, digits and '_', starting with a letter or '_'");
+  if (const auto meaning = reserved_meaning(name); !meaning.empty())
+    throw ModelError(where, "parameter name '" + name + "' is reserved: it is " + meaning +
+                                " in expressions; choose another name (reserved: t, q, p, f, e, q1.., p1.., f1.., pi, "
+                                "_pi, _e and the function names)");
+}
+
+void check_output_name(const std::string& what, const std::string& name, const SourceLocation& where) {
+  if (const auto problem = output_name_problem(name); !problem.empty())
+    throw ModelError(where, what + " name '" + name + "' " + problem);
+}
+
 ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
   if (doc.Error()) {
     using tinyxml2::XMLError;
@@ -138,17 +177,20 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
   check_children(spec.root, {"parameter", "element", "bond", "component", "connect", "port", "probe", "simulation", "case", "plot"});
   spec.name = spec.root.attributes.at("name").value;
   if (spec.name.empty()) throw ModelError(spec.root.where, "<model> has an empty name");
+  check_output_name("model", spec.name, spec.root.where);
   std::set<std::string> names;
   int simulations = 0;
   for (const auto& c : spec.root.children) {
     if (c.tag == "parameter") {
       const auto& n = c.attributes.at("name").value;
+      check_parameter_name(n, c.where);
       if (!names.insert(n).second) throw ModelError(c.where, "parameter '" + n + "' defined twice");
       spec.parameters.emplace_back(n, c.attributes.at("value"));
     } else if (c.tag == "case") {
       CaseSpec cs;
       cs.name = c.attributes.at("name").value;
       cs.where = c.where;
+      check_output_name("case", cs.name, c.where);
       for (const auto& s : spec.cases)
         if (s.name == cs.name) throw ModelError(c.where, "case '" + cs.name + "' defined twice");
       for (const auto& s : c.children) cs.sets.emplace_back(s.attributes.at("name").value, s.attributes.at("value").value);
@@ -157,6 +199,7 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
       PlotSpec p;
       p.where = c.where;
       p.name = c.attributes.at("name").value;
+      check_output_name("plot", p.name, c.where);
       p.y = split_list(c.attributes.at("y").value, ',');
       auto get = [&](const char* k, std::string& out) { if (auto it = c.attributes.find(k); it != c.attributes.end()) out = it->second.value; };
       get("x", p.x);
@@ -186,6 +229,7 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
       for (const auto& q : spec.probe_names)
         if (q == n) throw ModelError(c.where, "probe '" + n + "' defined twice");
       if (n == "time") throw ModelError(c.where, "probe name 'time' is reserved for the time column");
+      check_output_name("probe", n, c.where);
       spec.probe_names.push_back(n);
     }
   }
@@ -195,6 +239,20 @@ ModelSpec from_document(tinyxml2::XMLDocument& doc, const std::string& file) {
 }
 
 }  // namespace
+
+std::string output_name_problem(const std::string& name) {
+  if (name.empty()) return "is empty";
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) return "contains a control character (tab, newline, ...)";
+    if (c == ',' || c == '"') return "contains '" + std::string(1, c) + "', which would break the CSV header and run.json";
+    if (c == '/' || c == '\\')
+      return "contains '" + std::string(1, c) + "': it names a file or folder inside the output folder, not a path";
+  }
+  if (name == "." || name == "..") return "would write outside its own folder";
+  if (name.front() == ' ' || name.back() == ' ') return "starts or ends with a space";
+  return {};
+}
 
 ModelSpec parse_string(const std::string& text, const std::string& virtual_name) {
   if (text.size() > kMaxFileBytes) throw ModelError({virtual_name, 0}, "model text larger than 64 MiB");

@@ -10,6 +10,7 @@
 
 #include "graph/compiled_model.h"
 #include "graph/diagnostics.h"
+#include "xml/simulation_settings.h"
 
 namespace drillbond::xml {
 
@@ -25,15 +26,6 @@ struct Node {
   Attributes attributes;
   std::vector<Node> children;
   SourceLocation where;
-};
-
-struct SimulationSettings {
-  double t_end = 1.0;
-  double dt_out = 0.01;
-  std::string integrator = "dopri5";  // the fastest method validated on the study models (docs/integrators.md)
-  double accuracy = 1e-6;
-  double max_step = 0.0;  // 0: no limit
-  bool localize_events = true;
 };
 
 struct CaseSpec {
@@ -70,14 +62,20 @@ struct ModelSpec {
 ModelSpec parse_file(const std::string& path);
 ModelSpec parse_string(const std::string& text, const std::string& virtual_name = "<string>");
 
+// Why `name` cannot name a case, plot, probe, model or metric, or "" if it can. Those names go into
+// CSV headers, run.json and file or folder names inside the output folder: no control characters,
+// commas, quotes, '/' or '\\', not "." or "..", no leading or trailing space.
+std::string output_name_problem(const std::string& name);
+
 struct BuildOptions {
   std::map<std::string, double> overrides;  // --set NAME=VALUE and <case> sets
+  SimulationOverrides simulation;           // simulate's --t-end, --dt-out, ... (validated with the file's)
   CompileOptions compile;
 };
 
 struct BuiltModel {
   std::unique_ptr<CompiledModel> model;
-  SimulationSettings simulation;               // evaluated with the overrides
+  SimulationSettings simulation;               // evaluated with the overrides, validated
   std::map<std::string, double> parameters;    // final parameter values
   std::vector<std::string> probe_names;
   std::vector<std::string> probe_units;        // "" where unknown
@@ -90,6 +88,16 @@ BuiltModel build(const ModelSpec& spec, const BuildOptions& options = {});
 // Convenience for tests: parse + build.
 BuiltModel load_string(const std::string& text, const BuildOptions& options = {});
 BuiltModel load_file(const std::string& path, const BuildOptions& options = {});
+
+// The top-level parameter values in file order with `overrides` in place (later parameters follow
+// them). Throws ModelError at a parameter whose value does not evaluate.
+std::map<std::string, double> parameter_values(const ModelSpec& spec, const std::map<std::string, double>& overrides);
+
+// The <simulation> settings with the parameters after `overrides`, then the command-line values,
+// validated (xml/simulation_settings.h) without building the model. Throws ModelError or
+// CommandLineSettingError.
+SimulationSettings simulation_settings(const ModelSpec& spec, const std::map<std::string, double>& overrides,
+                                       const SimulationOverrides& command_line = {});
 
 // Parameter overrides of a case, evaluated on top of `base` overrides.
 std::map<std::string, double> case_overrides(const ModelSpec& spec, const CaseSpec& c,

@@ -1,0 +1,64 @@
+#pragma once
+// The simulation settings of a run, wherever they come from (<simulation> attributes, the
+// `simulate` command line), and the one set of rules they must obey. Each value remembers its
+// origin, so a value at fault is reported where the user wrote it: `file:line: error: ...` for the
+// model file (exit 1), the option name for the command line (exit 2).
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "graph/diagnostics.h"
+
+namespace drillbond::xml {
+
+enum class SimulationSetting { TEnd, DtOut, Integrator, Accuracy, MaxStep, Events };
+
+const char* attribute_name(SimulationSetting s);  // "t_end", "dt_out", ... (<simulation> attributes)
+const char* option_name(SimulationSetting s);     // "--t-end", "--dt-out", ... (`simulate` options)
+
+// Limits (docs/xml-reference.md "<simulation>", docs/cli.md "simulate").
+inline constexpr double kMaxOutputRows = 1e8;
+inline constexpr double kMinAccuracy = 1e-14, kMaxAccuracy = 0.5;
+// max_step below t_end / 1e9 means more than 1e9 steps: a hang, and below the resolution of t
+// the integrators' step control fails (Simbody asserts).
+inline constexpr double kMaxStepsPerRun = 1e9;
+
+struct SimulationSettings {
+  double t_end = 1.0;
+  double dt_out = 0.01;
+  std::string integrator = "dopri5";  // the fastest method validated on the study models (docs/integrators.md)
+  double accuracy = 1e-6;
+  double max_step = 0.0;  // 0: no limit
+  bool localize_events = true;
+
+  std::map<SimulationSetting, SourceLocation> in_file;  // set by a <simulation> attribute, there
+  std::set<SimulationSetting> from_command_line;        // set (last) by a command-line option
+  SourceLocation simulation_element;                    // the <simulation> element, if any
+  std::string model_file;
+};
+
+// Command-line values; each one given replaces the file's value and takes the blame for it.
+struct SimulationOverrides {
+  std::optional<double> t_end, dt_out, accuracy, max_step;
+  std::optional<std::string> integrator;
+  std::optional<bool> localize_events;
+};
+void apply_overrides(SimulationSettings& settings, const SimulationOverrides& overrides);
+
+// A setting given on the command line broke a rule: the CLI reports it as a usage error (exit 2).
+// The message names the option.
+class CommandLineSettingError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// The rules: t_end and dt_out finite and > 0, at most kMaxOutputRows rows, accuracy in
+// [kMinAccuracy, kMaxAccuracy], max_step 0 or in [t_end / kMaxStepsPerRun, inf). Throws
+// CommandLineSettingError when a value at fault came from the command line, else ModelError at the
+// attribute that set it (or the <simulation> element, or the file). The integrator name is checked
+// by the integrator catalogue (sim/integrator.h), which this library does not see.
+void validate(const SimulationSettings& settings);
+
+}  // namespace drillbond::xml
