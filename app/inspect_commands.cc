@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <fstream>
 #include <iomanip>
@@ -45,14 +46,15 @@ std::vector<int> parse_orders(const std::string& s) {
   std::vector<int> out;
   std::istringstream is(s);
   for (std::string p; std::getline(is, p, ',');) {
-    try {
-      const int k = std::stoi(p);
-      if (k < 1) throw std::invalid_argument("");
-      out.push_back(k);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--orders", "expected a comma-separated list of positive integers, got '" + s + "'");
-    }
+    // The whole item must be the integer: "1.5" or "2x" are refused, not read as 1 or 2.
+    char* end = nullptr;
+    const long k = std::strtol(p.c_str(), &end, 10);
+    if (p.empty() || end != p.c_str() + p.size() || k < 1 || k > 1000)
+      throw CLI::ValidationError("--orders", "expected a comma-separated list of positive integers (1 to 1000), got '" + s +
+                                                 "' ('" + p + "' is not one)");
+    out.push_back(static_cast<int>(k));
   }
+  if (out.empty()) throw CLI::ValidationError("--orders", "expected a comma-separated list of positive integers, got '" + s + "'");
   return out;
 }
 
@@ -209,9 +211,11 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
         std::cout << std::setw(5) << n << std::setw(16) << std::setprecision(6) << md.frequency_hz << std::setw(14)
                   << md.damping_ratio << std::setw(13) << to_string(md.kind);
         for (int k : ks) {
+          // A critical speed exists for oscillatory modes only; the cell is empty otherwise (not nan).
           const double rpm = md.oscillatory ? 60.0 * md.frequency_hz / k : std::nan("");
           table << "," << (std::isfinite(rpm) ? format_double(rpm) : "");
-          std::cout << std::setw(16) << rpm;
+          if (std::isfinite(rpm)) std::cout << std::setw(16) << rpm;
+          else std::cout << std::setw(16) << "";
         }
         table << "\n";
         std::cout << "\n";

@@ -36,6 +36,9 @@ std::vector<Mode> mechanical_modes(const std::vector<Mode>& modes) {
   }
   for (std::size_t k = 0; k < decaying.size(); ++k)
     if (!used[k]) out.push_back(decaying[k]);
+  // An undamped mode's ratio comes out of the eigensolver as rounding noise (1e-15, -0): print 0.
+  for (auto& m : out)
+    if (std::fabs(m.damping_ratio) < kDampingNoise) m.damping_ratio = 0.0;
   std::sort(out.begin(), out.end(), [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
   return out;
 }

@@ -9,6 +9,10 @@
 
 namespace drillbond::app {
 
+// Damping ratios below this are eigensolver rounding (|Re λ| ~ 1e-16 |λ| times the conditioning)
+// and are reported as exactly 0; physical damping ratios are orders of magnitude larger.
+inline constexpr double kDampingNoise = 1e-10;
+
 std::vector<Mode> mechanical_modes(const std::vector<Mode>& modes);
 
 }  // namespace drillbond::app

@@ -23,6 +23,19 @@ std::string label(const RunReport& run, const std::string& name) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
 
+// The y label for several series: "F1, F2 [N]" when they share a unit, else each with its own.
+std::string joined_label(const RunReport& run, const std::vector<std::string>& names) {
+  std::vector<std::string> units;
+  for (const auto& n : names) {
+    const auto it = std::find(run.header.begin(), run.header.end(), n);
+    units.push_back(it == run.header.end() ? std::string() : run.units[static_cast<std::size_t>(it - run.header.begin())]);
+  }
+  const bool shared = std::all_of(units.begin(), units.end(), [&](const std::string& u) { return u == units.front(); });
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + (shared ? n : label(run, n));
+  return shared && !units.front().empty() ? s + " [" + units.front() + "]" : s;
+}
+
 plot::Series::Style style_of(const xml::PlotSpec& p) {
   if (p.style == "points") return plot::Series::Style::Points;
   if (p.style == "linepoints") return plot::Series::Style::LinePoints;
@@ -33,7 +46,7 @@ plot::Figure figure_for(const xml::PlotSpec& p, const RunReport& first) {
   plot::Figure f;
   f.title = p.title.empty() ? p.name : p.title;
   f.x_label = p.x_label.empty() ? label(first, p.x) : p.x_label;
-  f.y_label = p.y_label.empty() ? (p.y.size() == 1 ? label(first, p.y[0]) : std::string()) : p.y_label;
+  f.y_label = p.y_label.empty() ? joined_label(first, p.y) : p.y_label;
   f.equal_aspect = p.equal_aspect;
   for (const auto& e : p.hline_exprs) f.horizontal_lines.push_back(evaluate_constant_expression(e, first.parameters));
   for (const auto& e : p.vline_exprs) f.vertical_lines.push_back(evaluate_constant_expression(e, first.parameters));

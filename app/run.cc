@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -102,6 +103,14 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   rep.stats = out.stats;
   rep.ok = out.reason == StopReason::Completed;
   rep.message = out.message;
+  if (rep.max_relative_residual > kEnergyAuditWarning) {
+    char reached[32];
+    std::snprintf(reached, sizeof reached, "%.3g", rep.max_relative_residual);
+    rep.energy_warning = std::string("energy audit: the residual reached ") + reached +
+                         " of the energy scale (warning above " + format_double(kEnergyAuditWarning) +
+                         "): energy is not conserved; tighten --accuracy or check laws that depend on t";
+    rep.notes.push_back(rep.energy_warning);
+  }
   if (results) {
     if (rep.ok) { results->commit(); energy->commit(); }
     else { results->abandon(out.message); energy->abandon(out.message); }

@@ -21,6 +21,10 @@ struct RunOptions {
   std::string label = "simulate";
 };
 
+// A run whose energy audit residual exceeds this fraction of the energy scale gets a warning (stderr,
+// a note in run.json); it still completes with exit 0 (docs/cli.md "Energy audit warning").
+inline constexpr double kEnergyAuditWarning = 0.01;
+
 struct RunReport {
   std::string case_name;
   bool ok = false;
@@ -31,6 +35,7 @@ struct RunReport {
   std::vector<std::vector<double>> columns;  // column-major results, same order as header
   double max_relative_residual = 0;  // energy audit, over all output times
   double final_residual = 0;
+  std::string energy_warning;        // set when max_relative_residual > kEnergyAuditWarning
   std::vector<std::string> notes;
   std::map<std::string, double> parameters;
   xml::SimulationSettings simulation;

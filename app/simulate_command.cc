@@ -59,6 +59,7 @@ void print_report(const RunReport& r, const std::string& dir) {
             << r.stats.wall_seconds << " s\n"
             << "  energy audit: max |residual| / energy scale = " << r.max_relative_residual << "\n";
   for (const auto& n : r.notes) std::cout << "  note: " << n << "\n";
+  if (!r.energy_warning.empty()) std::cerr << "warning: " << (r.case_name.empty() ? "" : "case " + r.case_name + ": ") << r.energy_warning << "\n";
   if (!dir.empty()) std::cout << "  results: " << dir << "/results.csv" << (r.ok ? "" : ".partial") << "\n";
 }
 

@@ -122,7 +122,7 @@ std::string reserved_meaning(const std::string& name) {
   if (name == "t") return "the time in laws and sources";
   if (name == "q" || name == "p") return "the state input of a C or I law";
   if (name == "f" || name == "e") return "the flow / effort input of an R law";
-  if (name.size() > 1 && (name[0] == 'q' || name[0] == 'p' || name[0] == 'f') &&
+  if (name.size() > 1 && (name[0] == 'q' || name[0] == 'p' || name[0] == 'f') && name[1] != '0' &&
       name.find_first_not_of("0123456789", 1) == std::string::npos)
     return "a port input of a C-, I- or R-field law";
   if (name == "pi" || name == "_pi" || name == "_e") return "a built-in constant";

@@ -5,3 +5,8 @@ drillbond_test(reliability_corpus_tests SOURCES corpus_test.cc reliability_util.
 add_dependencies(reliability_corpus_tests drillbond)
 drillbond_test(reliability_run_tests SOURCES run_failure_test.cc reliability_util.cc)
 add_dependencies(reliability_run_tests drillbond)
+# Input validation (settings, names, sweep and merge files) and the documentation's own commands.
+drillbond_test(reliability_input_tests SOURCES input_validation_test.cc reliability_util.cc)
+add_dependencies(reliability_input_tests drillbond)
+drillbond_test(docs_commands_tests SOURCES docs_commands_test.cc reliability_util.cc)
+add_dependencies(docs_commands_tests drillbond)
