@@ -96,6 +96,8 @@ TEST_F(InputValidation, CommandLineSettingsBreakingARuleAreUsageErrorsNamingTheO
       {{"--accuracy", "1e-300"}, "--accuracy"},  {{"--max-step", "1e-13"}, "--max-step"},
       {{"--t-end", "1e9", "--dt-out", "0.01"}, "1e+11 output rows"},
       {{"--integrator", "euler-magic"}, "--integrator"},
+      // The file's t_end = 0.5 is fine; the command-line dt_out makes 5e8 rows, so it takes the blame.
+      {{"--dt-out", "1e-9"}, "simulation t_end = 0.5 with --dt-out = 1e-09 would write 5e+08 output rows"},
   };
   for (const auto& [options, expected] : cases) {
     std::vector<std::string> args{"simulate", "osc.xml", "-o", "out", "-q", "--no-plots"};
