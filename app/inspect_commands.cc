@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <fstream>
 #include <iomanip>
@@ -29,10 +30,11 @@ struct ModelArgs {
 };
 
 xml::BuiltModel build_from(const ModelArgs& a, bool audit = true) {
+  const auto spec = xml::parse_file(a.model);
   xml::BuildOptions o;
-  o.overrides = parse_sets(a.sets);
+  o.overrides = parse_sets(a.sets, spec);
   o.compile.energy_audit = audit;
-  return xml::build(xml::parse_file(a.model), o);
+  return xml::build(spec, o);
 }
 
 void add_model_args(CLI::App* cmd, ModelArgs& a) {
@@ -44,25 +46,27 @@ std::vector<int> parse_orders(const std::string& s) {
   std::vector<int> out;
   std::istringstream is(s);
   for (std::string p; std::getline(is, p, ',');) {
-    try {
-      const int k = std::stoi(p);
-      if (k < 1) throw std::invalid_argument("");
-      out.push_back(k);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--orders", "expected a comma-separated list of positive integers, got '" + s + "'");
-    }
+    // The whole item must be the integer: "1.5" or "2x" are refused, not read as 1 or 2.
+    char* end = nullptr;
+    const long k = std::strtol(p.c_str(), &end, 10);
+    if (p.empty() || end != p.c_str() + p.size() || k < 1 || k > 1000)
+      throw CLI::ValidationError("--orders", "expected a comma-separated list of positive integers (1 to 1000), got '" + s +
+                                                 "' ('" + p + "' is not one)");
+    out.push_back(static_cast<int>(k));
   }
+  if (out.empty()) throw CLI::ValidationError("--orders", "expected a comma-separated list of positive integers, got '" + s + "'");
   return out;
 }
 
 // Distinct oscillatory frequencies [Hz] of a model linearised at its initial state (the two lateral
 // planes give equal pairs, split slightly by a drive torque: values within 1e-3 relative are merged).
 std::vector<double> distinct_frequencies(const ModelArgs& a, const std::map<std::string, double>& extra) {
+  const auto spec = xml::parse_file(a.model);
   xml::BuildOptions o;
-  o.overrides = parse_sets(a.sets);
+  o.overrides = parse_sets(a.sets, spec);
   for (const auto& [k, v] : extra) o.overrides[k] = v;
   o.compile.energy_audit = false;
-  auto b = xml::build(xml::parse_file(a.model), o);
+  auto b = xml::build(spec, o);
   Eigen::VectorXd x0(static_cast<Eigen::Index>(b.model->state_size()));
   b.model->initial_state(x0.data());
   std::vector<double> f;
@@ -207,9 +211,11 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
         std::cout << std::setw(5) << n << std::setw(16) << std::setprecision(6) << md.frequency_hz << std::setw(14)
                   << md.damping_ratio << std::setw(13) << to_string(md.kind);
         for (int k : ks) {
+          // A critical speed exists for oscillatory modes only; the cell is empty otherwise (not nan).
           const double rpm = md.oscillatory ? 60.0 * md.frequency_hz / k : std::nan("");
           table << "," << (std::isfinite(rpm) ? format_double(rpm) : "");
-          std::cout << std::setw(16) << rpm;
+          if (std::isfinite(rpm)) std::cout << std::setw(16) << rpm;
+          else std::cout << std::setw(16) << "";
         }
         table << "\n";
         std::cout << "\n";

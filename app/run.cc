@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -161,25 +162,14 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   rep.case_name = opt.case_name;
   xml::BuildOptions bo;
   bo.overrides = opt.overrides;
+  bo.simulation = opt.simulation;
   auto built = xml::build(spec, bo);
   auto& model = *built.model;
   rep.notes = built.notes;
   rep.parameters = built.parameters;
-  auto sim = built.simulation;
-  if (opt.t_end) sim.t_end = *opt.t_end;
-  if (opt.dt_out) sim.dt_out = *opt.dt_out;
-  if (opt.accuracy) sim.accuracy = *opt.accuracy;
-  if (opt.max_step) sim.max_step = *opt.max_step;
-  if (opt.integrator) sim.integrator = *opt.integrator;
-  if (opt.events) sim.localize_events = *opt.events;
-  if (opt.format) sim.format = *opt.format;
+  const auto& sim = built.simulation;
   rep.simulation = sim;
   rec.format = sim.format;
-  SourceLocation simulation_where{spec.file, 0};
-  for (const auto& c : spec.root.children)
-    if (c.tag == "simulation") simulation_where = c.where;
-  if (sim.format != "csv" && sim.format != "h5")
-    throw ModelError(simulation_where, "results format '" + sim.format + "' is not csv or h5");
 
   IntegratorSettings is;
   is.method = sim.integrator;
@@ -257,8 +247,14 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   try {
     out = integrate(model, is, observer, opt.interrupt);
   } catch (const std::invalid_argument& e) {
-    // Bad settings come from <simulation> (or the command line): point at the element when known.
-    throw ModelError(simulation_where, e.what());
+    // The settings were validated when built; what is left is the integrator name (the catalogue
+    // lives in sim/): blame the option or the attribute that named it.
+    using S = xml::SimulationSetting;
+    if (sim.from_command_line.count(S::Integrator)) throw xml::CommandLineSettingError(std::string("--integrator: ") + e.what());
+    const auto it = sim.in_file.find(S::Integrator);
+    throw ModelError(it != sim.in_file.end() ? it->second : sim.simulation_element.known() ? sim.simulation_element
+                                                                                         : SourceLocation{spec.file, 0},
+                     e.what());
   }
   progress.finish();
   rep.stats = out.stats;
@@ -266,6 +262,14 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   rep.message = out.message;
   rep.stop_reason = to_string(out.reason);
   rep.t_stop = out.t_stop;
+  if (rep.max_relative_residual > kEnergyAuditWarning) {
+    char reached[32];
+    std::snprintf(reached, sizeof reached, "%.3g", rep.max_relative_residual);
+    rep.energy_warning = std::string("energy audit: the residual reached ") + reached +
+                         " of the energy scale (warning above " + format_double(kEnergyAuditWarning) +
+                         "): energy is not conserved; tighten --accuracy or check laws that depend on t";
+    rep.notes.push_back(rep.energy_warning);
+  }
   if (!sink) return rep;
   if (sink->failed()) {
     rep.ok = false;

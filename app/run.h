@@ -19,15 +19,12 @@ struct RunReport;
 
 struct RunOptions {
   std::map<std::string, double> overrides;
-  std::optional<double> t_end, dt_out, accuracy, max_step;
-  std::optional<std::string> integrator;
-  std::optional<bool> events;
+  xml::SimulationOverrides simulation;  // command-line settings, validated with the file's
   std::string out_dir;      // empty: keep results in memory only
   bool quiet = false;
   const std::atomic<bool>* interrupt = nullptr;
   std::string label = "simulate";
   std::string case_name;                // recorded in run.json
-  std::optional<std::string> format;    // "csv" | "h5"; default <simulation format>, else csv
   std::vector<std::string> probes;      // columns written to the results file (empty: every probe)
   bool units_in_header = false;         // CSV header cells "name [unit]"
   // Called after the model is built and before any file is created (validate plots: a throw
@@ -37,6 +34,10 @@ struct RunOptions {
   // stage more files (plots) into the set; they are committed together, run.json last.
   std::function<void(const RunReport&, OutputSet&)> before_commit;
 };
+
+// A run whose energy audit residual exceeds this fraction of the energy scale gets a warning (stderr,
+// a note in run.json); it still completes with exit 0 (docs/cli.md "Energy audit warning").
+inline constexpr double kEnergyAuditWarning = 0.01;
 
 struct RunReport {
   std::string case_name;
@@ -52,6 +53,7 @@ struct RunReport {
   std::vector<std::vector<double>> columns;  // column-major results, same order as header
   double max_relative_residual = 0;  // energy audit, over all output times
   double final_residual = 0;
+  std::string energy_warning;        // set when max_relative_residual > kEnergyAuditWarning
   std::vector<std::string> notes;
   std::map<std::string, double> parameters;
   xml::SimulationSettings simulation;

@@ -13,3 +13,8 @@ drillbond_test(reliability_results_tests SOURCES results_on_disk_test.cc reliabi
   LIBS drillbond_app nlohmann_json::nlohmann_json HDF5::HDF5)
 target_compile_definitions(reliability_results_tests PRIVATE DRILLBOND_TEST_VERSION="${PROJECT_VERSION}")
 add_dependencies(reliability_results_tests drillbond)
+# Input validation (settings, names, sweep and merge files) and the documentation's own commands.
+drillbond_test(reliability_input_tests SOURCES input_validation_test.cc reliability_util.cc)
+add_dependencies(reliability_input_tests drillbond)
+drillbond_test(docs_commands_tests SOURCES docs_commands_test.cc reliability_util.cc)
+add_dependencies(docs_commands_tests drillbond)
