@@ -72,7 +72,7 @@ const std::vector<std::string>& metric_functions() {
 }
 
 // The unit attribute of a top-level <parameter name="...">, or "".
-std::string parameter_unit(const xml::ModelSpec& spec, const std::string& name) {
+std::string top_level_parameter_unit(const xml::ModelSpec& spec, const std::string& name) {
   for (const auto& c : spec.root.children) {
     if (c.tag != "parameter") continue;
     const auto n = c.attributes.find("name");
@@ -87,19 +87,18 @@ std::string with_unit(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
 
-struct PointResult {
-  std::vector<std::string> cells;  // the CSV row
-  std::vector<double> y;           // frequencies (modes) or metric values (simulate), for the plots
-  bool partial = false;
-};
-
 }  // namespace
+
+double SweepRange::value(std::size_t i) const {
+  if (!list.empty()) return list.at(i);
+  if (count <= 1) return start;
+  const auto c = static_cast<std::size_t>(count);
+  return i == c - 1 ? stop : start + (stop - start) * static_cast<double>(i) / static_cast<double>(c - 1);
+}
 
 std::vector<double> SweepRange::values() const {
   std::vector<double> v(static_cast<std::size_t>(std::max(count, 1L)));
-  if (count <= 1) { v[0] = start; return v; }
-  for (long i = 0; i < count; ++i)
-    v[static_cast<std::size_t>(i)] = i == count - 1 ? stop : start + (stop - start) * static_cast<double>(i) / static_cast<double>(count - 1);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = value(i);
   return v;
 }
 
@@ -162,59 +161,65 @@ std::vector<double> grid_point(const std::vector<SweepRange>& ranges, std::size_
   std::vector<double> v(ranges.size());
   for (std::size_t r = ranges.size(); r-- > 0;) {
     const auto c = static_cast<std::size_t>(ranges[r].count);
-    const std::size_t i = index % c;
+    v[r] = ranges[r].value(index % c);
     index /= c;
-    if (ranges[r].count <= 1) v[r] = ranges[r].start;
-    else if (i == c - 1) v[r] = ranges[r].stop;
-    else v[r] = ranges[r].start + (ranges[r].stop - ranges[r].start) * static_cast<double>(i) / static_cast<double>(c - 1);
   }
   return v;
 }
 
-int run_sweep(const SweepOptions& o) {
+struct SweepPlan::Impl {
+  SweepOptions o;
+  xml::ModelSpec spec;
+  std::map<std::string, double> base;
+  std::size_t total = 0;
+  std::vector<std::size_t> points;
+  std::vector<Metric> metrics;
+  std::vector<std::string> metric_units, header;
+  bool modes = true;
+
+  std::map<std::string, double> overrides_for(std::size_t index) const {
+    auto ov = base;
+    const auto v = grid_point(o.ranges, index);
+    for (std::size_t r = 0; r < o.ranges.size(); ++r) ov[o.ranges[r].name] = v[r];
+    return ov;
+  }
+};
+
+SweepPlan::SweepPlan(const SweepOptions& o) : impl_(std::make_unique<Impl>()) {
+  auto& p = *impl_;
+  p.o = o;
   if (o.ranges.empty()) throw CLI::ValidationError("--range", "at least one --range is required");
   {
     std::map<std::string, int> seen;
     for (const auto& r : o.ranges)
       if (++seen[r.name] > 1) throw CLI::ValidationError("--range", "parameter '" + r.name + "' is swept twice");
   }
-  const bool modes = o.analysis == "modes";
-  if (!modes && o.analysis != "simulate")
+  p.modes = o.analysis == "modes";
+  if (!p.modes && o.analysis != "simulate")
     throw CLI::ValidationError("--analysis", "expected modes or simulate, got '" + o.analysis + "'");
-  if (modes && !o.metrics.empty()) throw CLI::ValidationError("--metric", "--metric goes with --analysis simulate");
+  if (p.modes && !o.metrics.empty()) throw CLI::ValidationError("--metric", "--metric goes with --analysis simulate");
   if (o.modes < 1) throw CLI::ValidationError("--modes", "must be at least 1");
 
-  const auto spec = xml::parse_file(o.model);
-  const auto base = parse_sets(o.sets);
-  const std::size_t total = grid_size(o.ranges);
-  std::vector<std::size_t> points;
-  for (std::size_t i = static_cast<std::size_t>(o.shard_k - 1); i < total; i += static_cast<std::size_t>(o.shard_n)) points.push_back(i);
-  const bool sharded = o.shard_n > 1;
-  const std::string stem = sharded ? "sweep.shard-" + std::to_string(o.shard_k) + "-of-" + std::to_string(o.shard_n) : "sweep";
-
-  auto overrides_for = [&](std::size_t index) {
-    auto ov = base;
-    const auto v = grid_point(o.ranges, index);
-    for (std::size_t r = 0; r < o.ranges.size(); ++r) ov[o.ranges[r].name] = v[r];
-    return ov;
-  };
+  p.spec = xml::parse_file(o.model);
+  p.base = parse_sets(o.sets);
+  p.total = grid_size(o.ranges);
+  for (std::size_t i = static_cast<std::size_t>(o.shard_k - 1); i < p.total; i += static_cast<std::size_t>(o.shard_n)) p.points.push_back(i);
 
   // Build the first point here: unknown parameters and bad models fail before any thread starts,
   // and the probe names and units are known for the header.
-  std::vector<Metric> metrics = o.metrics;
-  std::vector<std::string> metric_units;
+  p.metrics = o.metrics;
   {
     xml::BuildOptions bo;
-    bo.overrides = overrides_for(points.empty() ? 0 : points.front());
-    const auto b = xml::build(spec, bo);
+    bo.overrides = p.overrides_for(p.points.empty() ? 0 : p.points.front());
+    const auto b = xml::build(p.spec, bo);
     std::vector<std::string> cols{"time"}, units{"s"};
     cols.insert(cols.end(), b.probe_names.begin(), b.probe_names.end());
     units.insert(units.end(), b.probe_units.begin(), b.probe_units.end());
-    if (!modes) {
-      if (metrics.empty())
-        for (const auto& p : b.probe_names) metrics.push_back({"max_abs_" + p, "max_abs(" + p + ")"});
-      if (metrics.empty()) throw ModelError({spec.file, 0}, "the model has no probes, so a simulate sweep has nothing to measure");
-      for (const auto& m : metrics) {
+    if (!p.modes) {
+      if (p.metrics.empty())
+        for (const auto& name : b.probe_names) p.metrics.push_back({"max_abs_" + name, "max_abs(" + name + ")"});
+      if (p.metrics.empty()) throw ModelError({p.spec.file, 0}, "the model has no probes, so a simulate sweep has nothing to measure");
+      for (const auto& m : p.metrics) {
         const auto open = m.expression.find('(');
         const std::string fn = m.expression.substr(0, open);
         const std::string col = m.expression.substr(open + 1, m.expression.size() - open - 2);
@@ -225,77 +230,110 @@ int run_sweep(const SweepOptions& o) {
           throw CLI::ValidationError("--metric", "metric '" + m.name + "=" + m.expression + "': no column '" + col +
                                                      "' (columns: " + list + ")");
         }
-        metric_units.push_back(fn == "count_rising" ? "" : units[static_cast<std::size_t>(it - cols.begin())]);
+        p.metric_units.push_back(fn == "count_rising" ? "" : units[static_cast<std::size_t>(it - cols.begin())]);
       }
     }
   }
 
-  std::vector<std::string> header{"point"};
-  for (const auto& r : o.ranges) header.push_back(r.name);
-  if (modes) {
-    for (int m = 1; m <= o.modes; ++m) header.push_back("f" + std::to_string(m) + "_hz");
-    for (int m = 1; m <= o.modes; ++m) header.push_back("zeta" + std::to_string(m));
-    for (int m = 1; m <= o.modes; ++m) header.push_back("kind" + std::to_string(m));
+  p.header = {"point"};
+  for (const auto& r : o.ranges) p.header.push_back(r.name);
+  if (p.modes) {
+    for (int m = 1; m <= o.modes; ++m) p.header.push_back("f" + std::to_string(m) + "_hz");
+    for (int m = 1; m <= o.modes; ++m) p.header.push_back("zeta" + std::to_string(m));
+    for (int m = 1; m <= o.modes; ++m) p.header.push_back("kind" + std::to_string(m));
   } else {
-    for (const auto& m : metrics) header.push_back(m.name);
-    header.insert(header.end(), {"status", "steps", "wall_seconds"});
+    for (const auto& m : p.metrics) p.header.push_back(m.name);
+    p.header.insert(p.header.end(), {"status", "steps", "wall_seconds"});
   }
+}
 
-  auto compute = [&](std::size_t index) -> std::optional<PointResult> {
-    PointResult pr;
-    pr.cells.push_back(std::to_string(index));
-    for (double v : grid_point(o.ranges, index)) pr.cells.push_back(format_double(v));
-    const auto ov = overrides_for(index);
-    if (modes) {
-      xml::BuildOptions bo;
-      bo.overrides = ov;
-      bo.compile.energy_audit = false;
-      auto b = xml::build(spec, bo);
-      auto& m = *b.model;
-      Eigen::VectorXd x0(static_cast<Eigen::Index>(m.state_size()));
-      m.initial_state(x0.data());
-      const auto lin = linearize(m, 0.0, x0);
-      const auto md = mechanical_modes(modes_from_matrix(lin.A));  // one entry per mode, no neutral states
-      const auto n = static_cast<std::size_t>(o.modes);
-      for (std::size_t k = 0; k < n; ++k) {
-        pr.y.push_back(k < md.size() ? md[k].frequency_hz : std::nan(""));
-        pr.cells.push_back(k < md.size() ? format_double(md[k].frequency_hz) : "");
-      }
-      for (std::size_t k = 0; k < n; ++k) pr.cells.push_back(k < md.size() ? format_double(md[k].damping_ratio) : "");
-      for (std::size_t k = 0; k < n; ++k) pr.cells.push_back(k < md.size() ? to_string(md[k].kind) : "");
-    } else {
-      RunOptions ro;
-      ro.overrides = ov;
-      ro.quiet = true;
-      ro.interrupt = &interrupt_flag();
-      ro.label = "point " + std::to_string(index);
-      const auto rep = run_model(spec, ro);
-      if (!rep.ok && interrupt_flag().load()) return std::nullopt;  // cut short by Ctrl-C: not a result
-      for (const auto& m : metrics) {
-        const double v = evaluate_metric(rep, m.expression);
-        pr.y.push_back(v);
-        pr.cells.push_back(cell(v));
-      }
-      pr.partial = !rep.ok;
-      pr.cells.push_back(rep.ok ? "complete" : "partial");
-      pr.cells.push_back(std::to_string(rep.stats.steps));
-      pr.cells.push_back(format_double(rep.stats.wall_seconds));
+SweepPlan::~SweepPlan() = default;
+const SweepOptions& SweepPlan::options() const { return impl_->o; }
+const std::vector<std::string>& SweepPlan::header() const { return impl_->header; }
+const std::vector<Metric>& SweepPlan::metrics() const { return impl_->metrics; }
+const std::vector<std::string>& SweepPlan::metric_units() const { return impl_->metric_units; }
+std::string SweepPlan::parameter_unit(const std::string& name) const { return top_level_parameter_unit(impl_->spec, name); }
+std::size_t SweepPlan::total_points() const { return impl_->total; }
+const std::vector<std::size_t>& SweepPlan::points() const { return impl_->points; }
+
+std::optional<SweepPoint> SweepPlan::compute(std::size_t index, const std::atomic<bool>* interrupt) const {
+  const auto& p = *impl_;
+  if (index >= p.total)
+    throw std::out_of_range("point " + std::to_string(index) + " is outside the sweep's " + std::to_string(p.total) + " points");
+  SweepPoint pr;
+  pr.cells.push_back(std::to_string(index));
+  for (double v : grid_point(p.o.ranges, index)) pr.cells.push_back(format_double(v));
+  const auto ov = p.overrides_for(index);
+  if (p.modes) {
+    xml::BuildOptions bo;
+    bo.overrides = ov;
+    bo.compile.energy_audit = false;
+    auto b = xml::build(p.spec, bo);
+    auto& m = *b.model;
+    Eigen::VectorXd x0(static_cast<Eigen::Index>(m.state_size()));
+    m.initial_state(x0.data());
+    const auto lin = linearize(m, 0.0, x0);
+    const auto md = mechanical_modes(modes_from_matrix(lin.A));  // one entry per mode, no neutral states
+    const auto n = static_cast<std::size_t>(p.o.modes);
+    for (std::size_t k = 0; k < n; ++k) {
+      pr.y.push_back(k < md.size() ? md[k].frequency_hz : std::nan(""));
+      pr.cells.push_back(k < md.size() ? format_double(md[k].frequency_hz) : "");
     }
-    return pr;
-  };
+    for (std::size_t k = 0; k < n; ++k) pr.cells.push_back(k < md.size() ? format_double(md[k].damping_ratio) : "");
+    for (std::size_t k = 0; k < n; ++k) pr.cells.push_back(k < md.size() ? to_string(md[k].kind) : "");
+  } else {
+    RunOptions ro;
+    ro.overrides = ov;
+    ro.quiet = true;
+    ro.interrupt = interrupt;
+    ro.label = "point " + std::to_string(index);
+    const auto rep = run_model(p.spec, ro);
+    if (!rep.ok && interrupt && interrupt->load()) return std::nullopt;  // cut short by Ctrl-C: not a result
+    for (const auto& m : p.metrics) {
+      const double v = evaluate_metric(rep, m.expression);
+      pr.y.push_back(v);
+      pr.cells.push_back(cell(v));
+    }
+    pr.partial = !rep.ok;
+    pr.cells.push_back(rep.ok ? "complete" : "partial");
+    pr.cells.push_back(std::to_string(rep.stats.steps));
+    pr.cells.push_back(format_double(rep.stats.wall_seconds));
+  }
+  return pr;
+}
+
+std::string sweep_total_comment(std::size_t total, int shard_k, int shard_n) {
+  std::string s = "# drillbond sweep: total_points=" + std::to_string(total);
+  if (shard_n > 1) s += " shard=" + std::to_string(shard_k) + "/" + std::to_string(shard_n);
+  return s;
+}
+
+int run_sweep(const SweepOptions& o) {
+  const SweepPlan plan(o);
+  const std::atomic<bool>* interrupt = o.interrupt ? o.interrupt : &interrupt_flag();
+  const auto& points = plan.points();
+  const auto& header = plan.header();
+  const auto& metrics = plan.metrics();
+  const auto& metric_units = plan.metric_units();
+  const std::size_t total = plan.total_points();
+  const bool modes = o.analysis == "modes";
+  const bool sharded = o.shard_n > 1;
+  const std::string stem = sharded ? "sweep.shard-" + std::to_string(o.shard_k) + "-of-" + std::to_string(o.shard_n) : "sweep";
+  const std::string comment = sweep_total_comment(total, o.shard_k, o.shard_n);
+  auto compute = [&](std::size_t index) { return plan.compute(index, interrupt); };
 
   std::filesystem::create_directories(o.out_dir);
   const std::string final_path = o.out_dir + "/" + stem + ".csv";
   const std::string partial_path = o.out_dir + "/" + stem + ".partial.csv";
   std::ofstream partial(partial_path, std::ios::trunc);
   if (!partial) throw std::runtime_error("cannot write " + partial_path);
-  partial << join(header) << "\n" << std::flush;
+  partial << comment << "\n" << join(header) << "\n" << std::flush;
 
   unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
   if (threads == 0) threads = 1;
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(points.size(), 1)));
 
-  std::vector<std::optional<PointResult>> results(points.size());
+  std::vector<std::optional<SweepPoint>> results(points.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mu;
@@ -305,10 +343,10 @@ int run_sweep(const SweepOptions& o) {
                     static_cast<double>(points.size()), o.quiet);
   const double t0 = now_seconds();
   auto worker = [&] {
-    while (!stop.load() && !interrupt_flag().load()) {
+    while (!stop.load() && !interrupt->load()) {
       const std::size_t j = next.fetch_add(1);
       if (j >= points.size()) break;
-      std::optional<PointResult> r;
+      std::optional<SweepPoint> r;
       try {
         r = compute(points[j]);
       } catch (...) {
@@ -348,7 +386,7 @@ int run_sweep(const SweepOptions& o) {
   }
   partial.close();
 
-  std::string text = join(header) + "\n";
+  std::string text = comment + "\n" + join(header) + "\n";
   std::size_t n_partial = 0;
   for (const auto& r : results) {
     text += join(r->cells) + "\n";
@@ -363,7 +401,7 @@ int run_sweep(const SweepOptions& o) {
     const auto& r = o.ranges.front();
     std::vector<double> x;
     for (std::size_t j = 0; j < points.size(); ++j) x.push_back(grid_point(o.ranges, points[j])[0]);
-    const std::string xl = with_unit(r.name, parameter_unit(spec, r.name));
+    const std::string xl = with_unit(r.name, plan.parameter_unit(r.name));
     auto series_of = [&](std::size_t k) {
       plot::Series s;
       s.x = x;
@@ -420,6 +458,9 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
   std::string header;
   std::string header_file;
   std::map<long, std::pair<std::string, std::string>> rows;  // point -> (line, file)
+  std::optional<long> total;  // from the files' "# drillbond sweep: total_points=P" line
+  std::string total_file;
+  const std::string total_key = "# drillbond sweep: total_points=";
   for (const auto& f : files) {
     std::ifstream in(f);
     if (!in) throw std::runtime_error("cannot read " + f);
@@ -429,6 +470,17 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
     while (std::getline(in, line)) {
       ++line_no;
       if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.rfind(total_key, 0) == 0) {
+        const std::string n = line.substr(total_key.size(), line.find(' ', total_key.size()) - total_key.size());
+        long t = 0;
+        if (!parse_integer(n, t) || t < 0) throw std::runtime_error(f + ":" + std::to_string(line_no) + ": bad total_points '" + n + "'");
+        if (total && *total != t)
+          throw std::runtime_error(f + " is from a sweep of " + std::to_string(t) + " points, " + total_file + " from one of " +
+                                   std::to_string(*total) + " points");
+        total = t;
+        total_file = f;
+        continue;
+      }
       if (line.empty() || line[0] == '#') continue;
       if (!have_header) {
         have_header = true;
@@ -442,13 +494,19 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
       long p = 0;
       if (!parse_integer(split(line).front(), p) || p < 0)
         throw std::runtime_error(f + ":" + std::to_string(line_no) + ": the point column is not a non-negative integer");
+      if (total && p >= *total)
+        throw std::runtime_error(f + ":" + std::to_string(line_no) + ": point " + std::to_string(p) + " is outside the sweep's " +
+                                 std::to_string(*total) + " points");
       const auto [it, inserted] = rows.emplace(p, std::make_pair(line, f));
       if (!inserted)
         throw std::runtime_error("point " + std::to_string(p) + " appears twice: in " + it->second.second + " and in " + f);
     }
     if (!have_header) throw std::runtime_error(f + ": empty file (no header)");
   }
-  std::string text = header + "\n";
+  // With the total recorded, every point of 0..P-1 no file has is missing; without it (files
+  // from before the record), only the gaps below the largest point can be seen.
+  std::string text = total ? sweep_total_comment(static_cast<std::size_t>(*total)) + "\n" : std::string();
+  text += header + "\n";
   std::vector<long> missing;
   long expect = 0;
   for (const auto& [p, v] : rows) {
@@ -456,12 +514,16 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
     expect = p + 1;
     text += v.first + "\n";
   }
+  if (total)
+    for (; expect < *total; ++expect) missing.push_back(expect);
   if (!missing.empty()) {
     std::string list;
     for (std::size_t k = 0; k < missing.size() && k < 20; ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
     if (missing.size() > 20) list += ", ...";
-    const std::string w = std::to_string(missing.size()) + " point" + (missing.size() == 1 ? "" : "s") +
-                          " missing between 0 and " + std::to_string(rows.rbegin()->first) + ": " + list;
+    const std::string w = total ? std::to_string(missing.size()) + " of " + std::to_string(*total) + " points missing: " + list
+                                : std::to_string(missing.size()) + " point" + (missing.size() == 1 ? "" : "s") +
+                                      " missing between 0 and " + std::to_string(rows.empty() ? 0 : rows.rbegin()->first) +
+                                      " (the files do not record the sweep's size): " + list;
     if (warnings) warnings->push_back(w);
     else std::cerr << "warning: " << w << "\n";
   }

@@ -235,8 +235,16 @@ TEST_F(AppTest, ShardsMergeToTheFullSweep) {
   // Gaps: a warning, the file is still written.
   const auto g = run("merge " + p("out/sweep.shard-1-of-2.csv") + " -o " + p("gaps.csv"));
   EXPECT_EQ(g.code, 0);
-  EXPECT_NE(g.err.find("missing"), std::string::npos) << g.err;
+  // Shard 1/2 holds the even points of 14: the odd ones, up to the last (13), are missing, which the
+  // recorded total shows (without it, only the gaps below the largest point present, 12, could be).
+  EXPECT_NE(g.err.find("7 of 14 points missing: 1, 3, 5, 7, 9, 11, 13\n"), std::string::npos) << g.err;
   EXPECT_EQ(read_csv(dir_ / "gaps.csv").size(), 7u);
+  // Files of sweeps of different sizes do not merge.
+  ASSERT_EQ(run("sweep " + p("ms.xml") + " --range K=100:400:5 --range M=1:2:2 --quiet --shard 2/2 -o " + p("five")).code, 0);
+  const auto s = run("merge " + p("out/sweep.shard-1-of-2.csv") + " " + p("five/sweep.shard-2-of-2.csv") + " -o " + p("mixed.csv"));
+  EXPECT_EQ(s.code, 1);
+  EXPECT_NE(s.err.find("sweep of 10 points"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(dir_ / "mixed.csv"));
 }
 
 TEST_F(AppTest, SimulateSweepMetrics) {
