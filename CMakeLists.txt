@@ -17,6 +17,21 @@ option(DRILLBOND_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 # parsed a few times instead of once per file: the drillbond target builds in about half the time.
 # File-local helpers must therefore have names unique within their library (CI checks this with
 # one unit per library); shared helpers belong in the library's header (components/component.h).
+# The Python package (python/, docs/python.md): pybind11 (pybind11-dev) and the system Python's
+# headers. CMake must use /usr/bin/python3, not a pyenv or virtualenv python3 earlier on PATH: the
+# module is built for, tested with and installed into the system Python. Off by default in
+# sanitizer and fuzz builds (an instrumented module cannot load into an uninstrumented python3).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the drillbond package and its tests")
+endif()
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+set(_drillbond_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND AND NOT DRILLBOND_SANITIZE AND NOT DRILLBOND_FUZZ)
+  set(_drillbond_python_default ON)
+endif()
+option(DRILLBOND_BUILD_PYTHON "Build the drillbond Python package (needs pybind11 and Python 3 headers)" ${_drillbond_python_default})
 option(DRILLBOND_UNITY_BUILD "Compile each target as a few combined translation units" ON)
 set(CMAKE_UNITY_BUILD ${DRILLBOND_UNITY_BUILD})
 if(DRILLBOND_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -59,6 +74,9 @@ add_subdirectory(components)
 add_subdirectory(graph)
 add_subdirectory(xml)
 add_subdirectory(plot)
+if(DRILLBOND_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DRILLBOND_BUILD_TESTS)
   enable_testing()
