@@ -32,6 +32,7 @@ if(DRILLBOND_BUILD_TESTS)
   # One ctest entry per pytest file, run by the system Python on the build tree's package. pytest
   # exits 5 when it collects no test (a file whose tests all need a missing package is skipped,
   # not failed). No cache or bytecode is written into the source tree.
+  enable_testing()  # this folder comes before the top level's enable_testing()
   file(GLOB DRILLBOND_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t IN LISTS DRILLBOND_PY_TESTS)
     get_filename_component(name ${t} NAME_WE)
