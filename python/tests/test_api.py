@@ -128,8 +128,9 @@ def test_model_errors_carry_file_line_and_message(tmp_path):
     with pytest.raises(drillbond.ModelError) as e:
         drillbond.load("<model name='x'><element id='a' type='C'</model>")
     assert e.value.line == 1
-    with pytest.raises(ValueError):
+    with pytest.raises(drillbond.ModelError) as e:  # a bad run setting points at <simulation>
         drillbond.load(RC).simulate(integrator="no-such-method")
+    assert e.value.line == 12 and "no-such-method" in e.value.message
     with pytest.raises(FileNotFoundError):
         drillbond.load(tmp_path / "missing.xml")
 
