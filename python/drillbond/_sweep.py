@@ -159,11 +159,16 @@ def sweep(path, ranges, analysis="modes", metrics=None, client=None, *, set=None
                 failures[point] = message
         return again
 
+    def give_up(points, message, tries):  # a Dask task that failed on every try: all its points
+        for point in points:
+            attempts[point] = attempts.get(point, 0) + tries
+            failures[point] = message
+
     try:
         if client is None:
             _run_local(plan, todo, threads or os.cpu_count() or 1, chunk_size, record)
         else:
-            _run_dask(client, args, todo, chunk_size, retries, record, failures)
+            _run_dask(client, args, todo, chunk_size, retries, record, give_up)
     finally:
         if partial:
             partial.close()
@@ -173,7 +178,7 @@ def sweep(path, ranges, analysis="modes", metrics=None, client=None, *, set=None
     df.attrs["total_points"] = total
     df.attrs["units"] = {name: plan.parameter_unit(name) for name, _ in range_list}
     if failures:
-        raise SweepError(failures, df, partial_path)
+        raise SweepError(failures, df, partial_path, {p: attempts.get(p, 1) for p in failures})
     if final_path and todo:
         _write_atomic(final_path, text)
     if partial_path and os.path.exists(partial_path):
@@ -196,7 +201,7 @@ def _run_local(plan, todo, threads, chunk_size, record):
         queue = again
 
 
-def _run_dask(client, args, todo, chunk_size, retries, record, failures):
+def _run_dask(client, args, todo, chunk_size, retries, record, give_up):
     from distributed import as_completed
 
     workers_threads = sum(client.nthreads().values()) or 1
@@ -213,9 +218,7 @@ def _run_dask(client, args, todo, chunk_size, retries, record, failures):
         for future in futures:
             points = chunk_of.pop(future)
             if future.status != "finished":  # the task failed on every try (or its workers died)
-                message = repr(future.exception())
-                for p in points:
-                    failures[p] = message
+                give_up(points, repr(future.exception()), retries + 1)
                 continue
             got, failed = future.result()
             for point in record(got, failed):

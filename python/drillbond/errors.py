@@ -23,11 +23,13 @@ class SweepError(RuntimeError):
 
     ``failures`` maps point index -> the error message of its last attempt; ``result`` is the
     DataFrame of the points that did complete; ``partial_path`` the CSV they were written to (when
-    the sweep has an ``out`` folder: running the same sweep again resumes from it).
+    the sweep has an ``out`` folder: running the same sweep again resumes from it); ``attempts``
+    maps each failed point to the number of times it was tried.
     """
 
-    def __init__(self, failures, result, partial_path=None):
+    def __init__(self, failures, result, partial_path=None, attempts=None):
         self.failures = dict(failures)
+        self.attempts = dict(attempts or {})
         self.result = result
         self.partial_path = partial_path
         shown = ", ".join(f"point {p}: {m}" for p, m in sorted(self.failures.items())[:5])
@@ -35,4 +37,4 @@ class SweepError(RuntimeError):
         super().__init__(f"{len(self.failures)} sweep point(s) failed: {shown}{more}")
 
     def __reduce__(self):
-        return (type(self), (self.failures, self.result, self.partial_path))
+        return (type(self), (self.failures, self.result, self.partial_path, self.attempts))
