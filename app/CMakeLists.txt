@@ -2,7 +2,7 @@
 file(GLOB DRILLBOND_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM DRILLBOND_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(drillbond_app STATIC ${DRILLBOND_APP_SOURCES})
-target_include_directories(drillbond_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(drillbond_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/drillbond>)
 target_link_libraries(drillbond_app PUBLIC drillbond_xml drillbond_sim drillbond_plot CLI11::CLI11 Threads::Threads)
 # One unity translation unit for the whole library: CLI11 (header-only) costs about 5 s per unit.
 set_target_properties(drillbond_app PROPERTIES UNITY_BUILD_BATCH_SIZE 0)

@@ -1,5 +1,7 @@
-// Links the installed drillbond libraries and integrates an RC circuit: q(1) = 1 - 1/e.
+// Links the installed drillbond libraries and integrates an RC circuit: q(1) = 1 - 1/e; and
+// drillbond::app's sweep grid: 3 x 4 points.
 #include <iostream>
+#include "app/sweep.h"
 #include "sim/integrator.h"
 #include "xml/model_file.h"
 int main() {
@@ -10,4 +12,9 @@ int main() {
   double q = 0;
   drillbond::integrate(*b.model, s, [&](double, const double* x) { q = x[0]; return true; });
   std::cout << "q(1) = " << q << "\n";
+  drillbond::app::SweepRange a, b2;
+  a.count = 3;
+  b2.list = {1, 2, 3, 4};
+  b2.count = 4;
+  std::cout << "grid points: " << drillbond::app::grid_size({a, b2}) << "\n";
 }
