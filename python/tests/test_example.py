@@ -13,6 +13,4 @@ def test_python_example_runs_and_writes_its_figures(source_dir, tmp_path):
     assert r.returncode == 0, r.stderr
     for name in ("time_history", "phase_plane", "frequencies_vs_wob", "peak_force_vs_wob"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
-    # Mode 1 of the unloaded span (WOB 0 row), pinned-pinned with mud added mass: printed by the
-    # example; the closed form is in docs/components/ModalBeamSpan.md and checked in test_api.py.
-    assert "mode 1:" in r.stdout
+    assert "mode 1:" in r.stdout  # the numbers themselves are checked in test_api.py and test_sweep.py
