@@ -123,3 +123,52 @@ def test_dask_sweep_resumes_from_the_rows_already_written(cli, client, mass_spri
     (other / "sweep.partial.csv").write_text(lines[0] + "\npoint,K,M,f1_hz\n0,1,1,1\n")
     with pytest.raises(ValueError, match="header differs"):
         drillbond.sweep(mass_spring, ranges={"K": K_VALUES, "M": M_VALUES}, client=client, out=other)
+
+
+def test_ctrl_c_stops_a_local_sweep_and_a_rerun_resumes_it(mass_spring, tmp_path):
+    # Points of about a second each (5000 s of an oscillator at accuracy 1e-12), one thread, one point
+    # per chunk: SIGINT once the first row is in the partial file. The sweep must stop within a few
+    # seconds with KeyboardInterrupt and keep the finished rows; the rerun computes only the others.
+    import signal
+    import subprocess
+    import sys
+    import textwrap
+    import time
+
+    model = tmp_path / "long.xml"
+    model.write_text(mass_spring.read_text().replace('t_end="1" dt_out="0.01"', 't_end="5000" dt_out="1"')
+                     .replace('accuracy="1e-10"', 'accuracy="1e-12"'))
+    out = tmp_path / "out"
+    script = textwrap.dedent(f"""
+        import drillbond
+        try:
+            drillbond.sweep({str(model)!r}, ranges={{"K": [100, 120, 140, 160, 180, 200]}}, analysis="simulate",
+                            threads=1, chunk_size=1, out={str(out)!r})
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted")
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    partial = out / "sweep.partial.csv"
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not (partial.exists() and len(partial.read_text().splitlines()) >= 3):
+            time.sleep(0.05)
+        sent = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        stdout, _ = proc.communicate(timeout=30)
+        assert time.monotonic() - sent < 5
+        assert stdout.strip() == "interrupted"
+    finally:
+        proc.kill()
+    done = [line.split(",")[0] for line in partial.read_text().splitlines()[2:]]
+    assert 1 <= len(done) < 6
+    assert not (out / "sweep.csv").exists()
+    df = drillbond.sweep(model, ranges={"K": [100, 120, 140, 160, 180, 200]}, analysis="simulate", out=out)
+    assert list(df["point"]) == list(range(6))
+    # The amplitude is (p0 / M) / w = 0.05 / sqrt(K / 2) for every point, resumed or not; the largest
+    # of 5001 samples one second apart comes within 1e-3 of it and never above it.
+    amplitude = 0.05 / np.sqrt(df["K"] / 2)
+    np.testing.assert_allclose(df["max_abs_x"], amplitude, rtol=1e-3)
+    assert (df["max_abs_x"] <= amplitude * (1 + 1e-9)).all()
+    assert (df["status"] == "complete").all()
