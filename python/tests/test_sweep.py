@@ -1,6 +1,7 @@
 """drillbond.sweep() on local threads and on a real Dask LocalCluster (two worker processes over
 loopback) against the CLI's sweep.csv and the mass-spring closed form f = sqrt(K/M) / 2 pi."""
 import math
+import os
 
 import numpy as np
 import pandas as pd
@@ -172,3 +173,37 @@ def test_ctrl_c_stops_a_local_sweep_and_a_rerun_resumes_it(mass_spring, tmp_path
     np.testing.assert_allclose(df["max_abs_x"], amplitude, rtol=1e-3)
     assert (df["max_abs_x"] <= amplitude * (1 + 1e-9)).all()
     assert (df["status"] == "complete").all()
+
+
+def test_dask_sweep_survives_a_lost_worker(client, mass_spring, tmp_path):
+    # Points of about half a second, one per task; once the first row is in, one worker process is
+    # killed (SIGKILL, as an out-of-memory kill or a lost node would). Dask reschedules its task and
+    # the nanny restarts it: every point arrives, with the right numbers.
+    import signal
+    import threading
+    import time
+
+    model = tmp_path / "long.xml"
+    model.write_text(mass_spring.read_text().replace('t_end="1" dt_out="0.01"', 't_end="3000" dt_out="1"')
+                     .replace('accuracy="1e-10"', 'accuracy="1e-12"'))
+    victim = sorted(client.run(os.getpid).values())[0]
+    partial = tmp_path / "out" / "sweep.partial.csv"
+    killed_at = []
+
+    def kill_when_started():
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not (partial.exists() and len(partial.read_text().splitlines()) >= 3):
+            time.sleep(0.02)
+        os.kill(victim, signal.SIGKILL)
+        killed_at.append(time.monotonic())
+
+    killer = threading.Thread(target=kill_when_started)
+    killer.start()
+    K = [100.0 + 20 * i for i in range(8)]
+    df = drillbond.sweep(model, ranges={"K": K}, analysis="simulate", client=client, out=tmp_path / "out", chunk_size=1)
+    finished_at = time.monotonic()
+    killer.join()
+    assert killed_at and killed_at[0] < finished_at  # the kill happened during the sweep
+    assert list(df["point"]) == list(range(8)) and (df["status"] == "complete").all()
+    amplitude = 0.05 / np.sqrt(df["K"] / 2)
+    np.testing.assert_allclose(df["max_abs_x"], amplitude, rtol=1e-3)
