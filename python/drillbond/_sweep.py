@@ -179,7 +179,7 @@ def sweep(path, ranges, analysis="modes", metrics=None, client=None, *, set=None
     df.attrs["units"] = {name: plan.parameter_unit(name) for name, _ in range_list}
     if failures:
         raise SweepError(failures, df, partial_path, {p: attempts.get(p, 1) for p in failures})
-    if final_path and todo:
+    if final_path and (todo or not os.path.exists(final_path)):  # also when the partial file had every row
         _write_atomic(final_path, text)
     if partial_path and os.path.exists(partial_path):
         os.remove(partial_path)

@@ -40,6 +40,18 @@ def test_threads_sweep_equals_the_cli_sweep(cli, mass_spring, tmp_path):
     assert df.attrs["total_points"] == 14 and df.attrs["units"] == {"K": "N/m", "M": "kg"}
 
 
+def test_a_partial_file_with_every_row_becomes_the_sweep_file(cli, mass_spring, tmp_path):
+    # A run that wrote its last row but not sweep.csv (killed in between): rows in completion order.
+    cli_csv = cli_sweep(cli, mass_spring, tmp_path / "cli")
+    lines = cli_csv.read_text().splitlines()
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "sweep.partial.csv").write_text("\n".join(lines[:2] + lines[2:][::-1]) + "\n")
+    drillbond.sweep(mass_spring, ranges={"K": K_VALUES, "M": M_VALUES}, out=out)
+    assert (out / "sweep.csv").read_text() == cli_csv.read_text()
+    assert not (out / "sweep.partial.csv").exists()
+
+
 def test_simulate_sweep_metrics_equal_the_cli(cli, mass_spring, tmp_path):
     run_cli(cli, "sweep", mass_spring, "--analysis", "simulate", "--range", "K=100:400:4", "--metric", "peak=max_abs(x)",
             "--metric", "last=final(x)", "-q", "-o", tmp_path / "cli")
