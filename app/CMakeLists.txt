@@ -2,7 +2,7 @@
 file(GLOB DRILLBOND_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM DRILLBOND_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(drillbond_app STATIC ${DRILLBOND_APP_SOURCES})
-target_include_directories(drillbond_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(drillbond_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/drillbond>)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_link_libraries(drillbond_app PUBLIC drillbond_xml drillbond_sim drillbond_plot CLI11::CLI11 Threads::Threads

@@ -205,6 +205,6 @@ TEST(DocsCommands, XmlReferenceSimulationDefaultsAreTheRunDefaults) {
 
 TEST(DocsCommands, ReadmeCommandsRun) { run_document("README.md", 8); }
 
-TEST(DocsCommands, CliReferenceCommandsRun) { run_document("docs/cli.md", 18); }
+TEST(DocsCommands, CliReferenceCommandsRun) { run_document("docs/cli.md", 17); }
 
 }  // namespace

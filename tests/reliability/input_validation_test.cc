@@ -222,7 +222,7 @@ TEST_F(InputValidation, MergeRefusesDamagedRowsAndImpossiblePoints) {
   write("s.csv", good + "9999998,3,0.3,0,oscillatory\n");
   const auto gap = run({"merge", "s.csv", "-o", "m.csv"});
   EXPECT_EQ(gap.exit_code, 0) << gap.output;
-  EXPECT_NE(gap.output.find("9999996 points missing between 0 and 9999998: 2, 3, 4,"), std::string::npos) << gap.output;
+  EXPECT_NE(gap.output.find("9999996 points missing between 0 and 9999998 (the files do not record the sweep's size): 2, 3, 4,"), std::string::npos) << gap.output;
   EXPECT_LT(gap.seconds, 5.0);
 }
 
@@ -231,7 +231,8 @@ TEST_F(InputValidation, MergeRefusesDamagedRowsAndImpossiblePoints) {
 std::map<std::string, std::string> first_csv_row(const std::string& text) {
   std::istringstream in(text);
   std::string h, r;
-  std::getline(in, h);
+  do std::getline(in, h);
+  while (!h.empty() && h[0] == '#');  // sweep files start with "# drillbond sweep: total_points=P"
   std::getline(in, r);
   auto cells = [](const std::string& l) {
     std::vector<std::string> c;
