@@ -13,6 +13,7 @@
 #include "app/mechanical_modes.h"
 #include "app/output.h"
 #include "components/component.h"
+#include "graph/codegen.h"
 #include "graph/dot.h"
 #include "plot/figure.h"
 #include "sim/integrator.h"
@@ -150,6 +151,18 @@ void write_campbell(const ModelArgs& a, const std::vector<int>& orders_in, doubl
 }  // namespace
 
 void add_inspect_commands(CLI::App& app, int& exit_code) {
+  {
+    auto a = std::make_shared<ModelArgs>();
+    auto dir = std::make_shared<std::string>();
+    auto* cmd = app.add_subcommand("codegen", "Write the generated C source of the model's RHS (what --codegen on compiles) for inspection");
+    add_model_args(cmd, *a);
+    cmd->add_option("-o,--output", *dir, "Output folder (rhs.c and README.md)")->required();
+    cmd->callback([a, dir, &exit_code] {
+      auto b = build_from(*a);
+      for (const auto& f : write_codegen_source(*b.model, *dir)) std::cout << "wrote " << f << "\n";
+      exit_code = kOk;
+    });
+  }
   {
     auto a = std::make_shared<ModelArgs>();
     auto* cmd = app.add_subcommand("equations", "Print the causal assignment and the state equations of a model");

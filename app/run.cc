@@ -7,6 +7,7 @@
 
 #include "app/output.h"
 #include "app/progress.h"
+#include "graph/codegen.h"
 
 namespace drillbond::app {
 
@@ -38,7 +39,12 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   if (opt.max_step) sim.max_step = *opt.max_step;
   if (opt.integrator) sim.integrator = *opt.integrator;
   if (opt.events) sim.localize_events = *opt.events;
+  if (opt.codegen) sim.codegen = *opt.codegen;
   rep.simulation = sim;
+  if (sim.codegen) {
+    const auto cg = enable_codegen(model);
+    if (!cg.note.empty()) rep.notes.push_back(cg.note);
+  }
 
   IntegratorSettings is;
   is.method = sim.integrator;

@@ -17,6 +17,7 @@ struct RunOptions {
   std::optional<double> t_end, dt_out, accuracy, max_step;
   std::optional<std::string> integrator;
   std::optional<bool> events;
+  std::optional<bool> codegen;  // --codegen on|off (overrides <simulation codegen>)
   std::string out_dir;      // empty: keep results in memory only
   bool quiet = false;
   const std::atomic<bool>* interrupt = nullptr;

@@ -40,7 +40,7 @@ std::map<std::string, double> parse_sets(const std::vector<std::string>& sets) {
 namespace {
 
 struct SimulateArgs {
-  std::string model, out_dir, integrator, case_name;
+  std::string model, out_dir, integrator, case_name, codegen;
   std::vector<std::string> sets;
   double t_end = 0, dt_out = 0, accuracy = 0, max_step = -1;
   bool no_plots = false, quiet = false, no_events = false;
@@ -67,6 +67,7 @@ int simulate(const SimulateArgs& a) {
   if (a.max_step >= 0) base.max_step = a.max_step;
   if (!a.integrator.empty()) base.integrator = a.integrator;
   if (a.no_events) base.events = false;
+  if (!a.codegen.empty()) base.codegen = a.codegen == "on";
   base.quiet = a.quiet;
   base.interrupt = &interrupt_flag();
   const std::string root = a.out_dir.empty() ? "results/" + spec.name : a.out_dir;
@@ -125,6 +126,8 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--case", args->case_name, "Run only this case");
   cmd->add_flag("--no-plots", args->no_plots, "Do not write plots");
   cmd->add_flag("--no-events", args->no_events, "Do not localise contact events");
+  cmd->add_option("--codegen", args->codegen, "on: compile the RHS to native code (cached; interpreter if no compiler); "
+                  "off: interpreter (overrides <simulation codegen>)")->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args, &exit_code] { exit_code = simulate(*args); });
 }

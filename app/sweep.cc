@@ -241,6 +241,7 @@ int run_sweep(const SweepOptions& o) {
     header.insert(header.end(), {"status", "steps", "wall_seconds"});
   }
 
+  std::atomic<bool> codegen_noted{false};  // the first point's codegen note (compiled / fallback), once
   auto compute = [&](std::size_t index) -> std::optional<PointResult> {
     PointResult pr;
     pr.cells.push_back(std::to_string(index));
@@ -267,10 +268,13 @@ int run_sweep(const SweepOptions& o) {
       RunOptions ro;
       ro.overrides = ov;
       ro.quiet = true;
+      ro.codegen = o.codegen;
       ro.interrupt = &interrupt_flag();
       ro.label = "point " + std::to_string(index);
       const auto rep = run_model(spec, ro);
       if (!rep.ok && interrupt_flag().load()) return std::nullopt;  // cut short by Ctrl-C: not a result
+      for (const auto& n : rep.notes)
+        if (n.rfind("codegen:", 0) == 0 && !codegen_noted.exchange(true) && !o.quiet) std::cerr << "note: " << n << "\n";
       for (const auto& m : metrics) {
         const double v = evaluate_metric(rep, m.expression);
         pr.y.push_back(v);

@@ -36,6 +36,7 @@ struct SweepOptions {
   int modes = 5;
   bool quiet = false;
   bool plots = true;
+  std::optional<bool> codegen;  // --codegen on|off for simulate sweeps
 };
 
 // Point index -> value of each range (row-major, first range slowest).

@@ -10,7 +10,7 @@ namespace drillbond::app {
 namespace {
 
 struct SweepArgs {
-  std::string model, out_dir, analysis = "modes", shard;
+  std::string model, out_dir, analysis = "modes", shard, codegen;
   std::vector<std::string> ranges, metrics, sets;
   unsigned threads = 0;
   int modes = 5;
@@ -57,6 +57,8 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
     cmd->add_option("--modes", a->modes, "modes: number of modes per point in the table (default 5)")->check(CLI::PositiveNumber);
     cmd->add_option("-o,--output", a->out_dir, "Output folder")->required();
     cmd->add_flag("--no-plots", a->no_plots, "Do not write the sweep plots");
+    cmd->add_option("--codegen", a->codegen, "simulate: on = compile the RHS to native code, off = interpreter "
+                    "(overrides <simulation codegen>)")->check(CLI::IsMember({"on", "off"}));
     cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary output");
     cmd->callback([a, &exit_code] {
       SweepOptions o;
@@ -68,6 +70,7 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
       o.modes = a->modes;
       o.quiet = a->quiet;
       o.plots = !a->no_plots;
+      if (!a->codegen.empty()) o.codegen = a->codegen == "on";
       for (const auto& s : a->ranges) {
         SweepRange r;
         if (auto e = parse_range(s, r); !e.empty()) throw CLI::ValidationError("--range", e);

@@ -151,7 +151,21 @@ void block_rows(const CompiledModel::XdotBlock& b, const double* src, double* xd
 
 }  // namespace
 
+extern "C" {
+static void drillbond_generated_op_callback(void* run, unsigned op, double t, const double* x, double* vars) {
+  static_cast<CompiledModel*>(run)->run_generated_op(op, t, x, vars);
+}
+}
+
+void CompiledModel::run_generated_op(std::uint32_t op, double t, const double* x, double* vars) {
+  run_nonlinear(ops_[op], vars, LawContext{t, x}, arg_slots_.data(), arg_coefs_.data(), law_in_.data(), law_out_.data());
+}
+
 void CompiledModel::run_lowered(double t, const double* x, double* xdot) {
+  if (generated_fn_) {
+    generated_fn_(t, x, xdot, vars_.data(), this, &drillbond_generated_op_callback);
+    return;
+  }
   double* v = vars_.data();
   const LawContext ctx{t, x};
   const std::uint32_t* idx = low_idx_.data();

@@ -17,6 +17,14 @@
 namespace drillbond {
 
 class CompiledModel;
+class GeneratedRhs;  // graph/codegen.h: a loaded, compiled RHS (shared, immutable)
+
+// The C entry points of generated code (graph/codegen.h). `run` is the CompiledModel of this run; the
+// generated RHS calls `op` for every nonlinear op (laws, sources, modulated ratios) of the lowered program.
+extern "C" {
+typedef void (*GeneratedOpFn)(void* run, unsigned op, double t, const double* x, double* vars);
+typedef void (*GeneratedRhsFn)(double t, const double* x, double* xdot, double* vars, void* run, GeneratedOpFn op);
+}
 
 // Read-only view of a compiled model's layout, for output functions to find what they read.
 class ModelLayout {
@@ -106,6 +114,16 @@ class CompiledModel final : public OdeSystem {
     std::size_t nonlinear_ops = 0, rows = 0, xdot_rows = 0, terms = 0;
   };
   LoweredStats lowered_stats() const;
+
+  // Generated code (graph/codegen.h): derivatives() and event_functions() call the loaded RHS instead
+  // of the lowered program. The loaded object is shared between runs; the scratch it writes is vars_.
+  void use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs);
+  bool uses_generated_rhs() const { return generated_fn_ != nullptr; }
+  // C source of the lowered program (defined in graph/codegen.cc).
+  std::string generated_source() const;
+  std::size_t lowered_term_count() const { return lowered_stats().terms; }
+  // Runs nonlinear op ops_[op] on vars (the generated code's callback).
+  void run_generated_op(std::uint32_t op, double t, const double* x, double* vars);
 
   // Runs the program at (t, x) and returns the filled variable slots (valid until the next call).
   const double* evaluate(double t, const double* x);
@@ -218,6 +236,9 @@ class CompiledModel final : public OdeSystem {
   // fixed-width rows (row r: idx/coef[r*W .. r*W+W)); width 0: CSR rows (ptr). Assigning blocks come
   // first, then the adding ones (the nonlinear parts of rows that also read x).
   std::vector<XdotBlock> xd_blocks_;
+
+  std::shared_ptr<const GeneratedRhs> generated_;  // keeps the shared object loaded
+  GeneratedRhsFn generated_fn_ = nullptr;
 };
 
 }  // namespace drillbond

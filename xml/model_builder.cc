@@ -401,6 +401,10 @@ class Builder {
         if (a->value != "on" && a->value != "off") throw ModelError(a->where, "simulation events must be 'on' or 'off'");
         sim.localize_events = a->value == "on";
       }
+      if (const auto* a = attr(c, "codegen")) {
+        if (a->value != "on" && a->value != "off") throw ModelError(a->where, "simulation codegen must be 'on' or 'off'");
+        sim.codegen = a->value == "on";
+      }
       if (!(sim.t_end > 0)) throw ModelError(c.where, "simulation t_end must be > 0");
       if (!(sim.dt_out > 0)) throw ModelError(c.where, "simulation dt_out must be > 0");
       if (sim.t_end / sim.dt_out > 1e8) throw ModelError(c.where, "simulation would write more than 1e8 output rows; increase dt_out");

@@ -33,7 +33,7 @@ const std::vector<TagSchema>& schemas() {
       {"connect", {"from", "to"}, {}},
       {"port", {"name", "element"}, {"description"}},
       {"probe", {"name"}, {"element", "quantity", "component", "output", "unit"}},
-      {"simulation", {}, {"t_end", "dt_out", "integrator", "accuracy", "max_step", "events"}},
+      {"simulation", {}, {"t_end", "dt_out", "integrator", "accuracy", "max_step", "events", "codegen"}},
       {"case", {"name"}, {"description"}},
       {"set", {"name", "value"}, {}},
       {"plot", {"name", "y"}, {"x", "title", "x_label", "y_label", "cases", "equal_aspect", "hline", "vline", "style"}},

@@ -34,6 +34,7 @@ struct SimulationSettings {
   double accuracy = 1e-6;
   double max_step = 0.0;  // 0: no limit
   bool localize_events = true;
+  bool codegen = false;  // run the generated RHS (graph/codegen.h); the interpreter is the fallback
 };
 
 struct CaseSpec {

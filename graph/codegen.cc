@@ -1,0 +1,413 @@
+#include "graph/codegen.h"
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+extern char** environ;
+
+namespace drillbond {
+
+namespace fs = std::filesystem;
+
+// Bump when the generated function's signature or the meaning of its arguments changes.
+constexpr const char* kCodegenAbi = "drillbond-rhs-1";
+
+namespace {
+
+std::uint64_t codegen_fnv1a(const char* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string codegen_hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// A double as a C literal that reads back to the same value (17 significant digits round-trip).
+std::string codegen_literal(double c) {
+  if (std::isnan(c)) return "(__builtin_nan(\"\"))";
+  if (std::isinf(c)) return c > 0 ? "(__builtin_inf())" : "(-__builtin_inf())";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", c);
+  std::string s = buf;
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+// Text safe inside a C block comment.
+std::string codegen_comment(std::string s) {
+  for (std::size_t p; (p = s.find("*/")) != std::string::npos;) s.replace(p, 2, "* /");
+  return s;
+}
+
+struct CodegenTerm {
+  char src;  // 'x' or 'v'
+  std::uint32_t idx;
+  double coef;
+};
+
+// sum coef * src[idx], left to right as the interpreter sums (coefficients +-1 need no product).
+void codegen_sum(std::ostream& os, const std::vector<CodegenTerm>& terms) {
+  if (terms.empty()) { os << "0.0"; return; }
+  bool first = true;
+  for (const auto& t : terms) {
+    double c = t.coef;
+    if (!first) {
+      os << (c < 0 ? " - " : " + ");
+      if (c < 0) c = -c;
+    }
+    if (c == 1.0) os << t.src << '[' << t.idx << ']';
+    else if (c == -1.0) os << '-' << t.src << '[' << t.idx << ']';
+    else os << codegen_literal(c) << '*' << t.src << '[' << t.idx << ']';
+    first = false;
+  }
+}
+
+}  // namespace
+
+std::string CompiledModel::generated_source() const {
+  std::ostringstream os;
+  os << "/* drillbond generated RHS (" << kCodegenAbi << "): " << graph_.element_count() << " elements, " << n_states_
+     << " states.\n"
+        " * The lowered program of `drillbond equations` (docs/equation-generation.md, \"Generated code\"):\n"
+        " *   v[k]     bond-variable slot k (named in the comments as in `drillbond equations`: e<n>, f<n>),\n"
+        " *   x[i]     state i, xdot[i] its derivative,\n"
+        " *   op(...)  one nonlinear op (a law, a source, a modulated ratio) run by the law object itself.\n"
+        " * Rows with constant coefficients are written out; their terms are summed in the interpreter's order.\n"
+        " * xdot == 0: fill only what the event functions read. Energy-audit quadratures stay in the host. */\n";
+  os << "typedef void (*drillbond_op_fn)(void* run, unsigned op, double t, const double* x, double* v);\n\n";
+  os << "void drillbond_rhs(double t, const double* restrict x, double* restrict xdot, double* restrict v, void* run,\n"
+        "                  drillbond_op_fn op) {\n";
+  std::vector<CodegenTerm> terms;
+  std::uint32_t r = 0;
+  for (const LowStep& st : low_steps_) {
+    for (; r < st.row_end; ++r) {
+      const LowRow& row = low_rows_[r];
+      terms.clear();
+      for (std::uint32_t k = row.begin; k < row.end; ++k) terms.push_back({k < row.mid ? 'x' : 'v', low_idx_[k], low_coef_[k]});
+      os << "  v[" << row.target << "] = ";
+      codegen_sum(os, terms);
+      os << ";  /* " << codegen_comment(slot_names_[row.target]) << " */\n";
+    }
+    if (st.op == kNoOp) continue;
+    const Op& op = ops_[st.op];
+    const auto& el = graph_.element(op.element);
+    os << "  op(run, " << st.op << "u, t, x, v);  /* " << kind_name(el.kind) << " '" << codegen_comment(el.id) << "'";
+    if (op.kind == OpKind::LawN) {
+      os << ":";
+      for (std::uint32_t j = 0; j < op.arg_count; ++j) os << ' ' << codegen_comment(slot_names_[arg_slots_[op.arg_begin + op.arg_count + j]]);
+    } else {
+      os << ": " << codegen_comment(slot_names_[op.out]);
+    }
+    os << " */\n";
+  }
+  os << "  if (!xdot) return;\n";
+  for (const XdotBlock& b : xd_blocks_) {
+    for (std::size_t rr = 0; rr < b.rows; ++rr) {
+      const std::size_t target = b.contiguous ? b.target[0] + rr : b.target[rr];
+      std::size_t begin = 0, end = 0;
+      if (b.width == 0) { begin = b.ptr[rr]; end = b.ptr[rr + 1]; }
+      else { begin = rr * b.width; end = begin + b.width; }
+      terms.clear();
+      for (std::size_t k = begin; k < end; ++k) terms.push_back({b.from_v ? 'v' : 'x', b.idx[k], b.coef[k]});
+      os << "  xdot[" << target << "] " << (b.add ? "+= " : "= ");
+      codegen_sum(os, terms);
+      os << ";  /* d" << codegen_comment(states_[target].name) << "/dt" << (b.add ? ", terms in v" : "") << " */\n";
+    }
+  }
+  os << "}\n";
+  return os.str();
+}
+
+void CompiledModel::use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs) {
+  generated_fn_ = rhs ? rhs->function() : nullptr;
+  generated_ = std::move(rhs);
+}
+
+GeneratedRhs::~GeneratedRhs() {
+  if (handle_) dlclose(handle_);
+}
+
+const std::vector<std::string>& codegen_flags() {
+  static const std::vector<std::string> flags{"-O2", "-fPIC", "-shared", "-ffp-contract=off", "-std=c99"};
+  return flags;
+}
+
+namespace {
+
+std::string codegen_env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+bool codegen_executable(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(path.c_str(), X_OK) == 0;
+}
+
+// Absolute path of a compiler name or path; empty if there is none.
+std::string codegen_resolve(const std::string& name) {
+  if (name.find('/') != std::string::npos) return codegen_executable(name) ? name : "";
+  std::istringstream path(codegen_env("PATH"));
+  for (std::string dir; std::getline(path, dir, ':');) {
+    const std::string p = (dir.empty() ? "." : dir) + "/" + name;
+    if (codegen_executable(p)) return p;
+  }
+  return "";
+}
+
+// The compiler's identity for the cache key: its path and its file's size and time (an upgrade
+// changes them) - cheaper than running `cc --version` for every model.
+std::string codegen_compiler_identity(const std::string& path) {
+  std::error_code ec;
+  const auto real = fs::canonical(path, ec);
+  struct stat st {};
+  const std::string p = ec ? path : real.string();
+  if (::stat(p.c_str(), &st) != 0) return p;
+  return p + ":" + std::to_string(st.st_size) + ":" + std::to_string(st.st_mtime);
+}
+
+bool codegen_read_file(const std::string& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+  return static_cast<bool>(in) || in.eof();
+}
+
+bool codegen_write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  return static_cast<bool>(out);
+}
+
+// "<size> <fnv1a>" of a file's bytes, the check a cached object must pass before dlopen sees it
+// (a truncated ELF file can crash the loader instead of failing).
+std::string codegen_checksum(const std::string& bytes) {
+  return std::to_string(bytes.size()) + " " + codegen_hex(codegen_fnv1a(bytes.data(), bytes.size()));
+}
+
+std::string codegen_first_line(const std::string& path) {
+  std::string text;
+  if (!codegen_read_file(path, text)) return "";
+  std::istringstream is(text);
+  std::string line;
+  while (std::getline(is, line))
+    if (line.find("error") != std::string::npos) break;
+  if (line.empty()) { is.clear(); is.str(text); std::getline(is, line); }
+  if (line.size() > 160) line = line.substr(0, 157) + "...";
+  return line;
+}
+
+// Runs the compiler with its output in `log`; returns its exit status (-1: could not start).
+int codegen_run_compiler(const std::string& compiler, const std::string& src, const std::string& out, const std::string& log) {
+  std::vector<std::string> args{compiler};
+  for (const auto& f : codegen_flags()) args.push_back(f);
+  args.insert(args.end(), {"-o", out, src});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, compiler.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+// Loads a cached object after checking its checksum and the fingerprint of the source inside it.
+std::shared_ptr<const GeneratedRhs> codegen_load(const std::string& so, const std::string& sum, const std::string& fingerprint) {
+  std::string bytes, expected;
+  if (!codegen_read_file(so, bytes) || !codegen_read_file(sum, expected)) return nullptr;
+  while (!expected.empty() && (expected.back() == '\n' || expected.back() == '\r')) expected.pop_back();
+  if (expected != codegen_checksum(bytes)) return nullptr;
+  void* h = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) return nullptr;
+  const auto* fp = static_cast<const char*>(dlsym(h, "drillbond_codegen_fingerprint"));
+  void* fn = dlsym(h, "drillbond_rhs");
+  if (!fp || !fn || fingerprint != fp) {
+    dlclose(h);
+    return nullptr;
+  }
+  GeneratedRhsFn rhs;
+  static_assert(sizeof rhs == sizeof fn);
+  std::memcpy(&rhs, &fn, sizeof rhs);  // object pointer -> function pointer, as POSIX dlsym allows
+  return std::make_shared<const GeneratedRhs>(h, rhs, so);
+}
+
+std::mutex& codegen_mutex() {
+  static std::mutex m;
+  return m;
+}
+// Loaded objects by cache key: every run of the same source in this process shares one.
+std::map<std::string, std::weak_ptr<const GeneratedRhs>>& codegen_loaded() {
+  static std::map<std::string, std::weak_ptr<const GeneratedRhs>> m;
+  return m;
+}
+
+// The fingerprint (a hash of the source body) is stored in the object and checked after dlopen.
+std::string codegen_fingerprint(const std::string& body) { return codegen_hex(codegen_fnv1a(body.data(), body.size())); }
+
+std::string codegen_full_source(const std::string& body) {
+  return body + "\nconst char drillbond_codegen_fingerprint[] = \"" + codegen_fingerprint(body) + "\";\n";
+}
+
+}  // namespace
+
+std::string codegen_cache_dir(const CodegenOptions& options) {
+  if (!options.cache_dir.empty()) return options.cache_dir;
+  if (auto d = codegen_env("DRILLBOND_CODEGEN_CACHE"); !d.empty()) return d;
+  if (auto d = codegen_env("XDG_CACHE_HOME"); !d.empty()) return d + "/drillbond";
+  if (auto d = codegen_env("HOME"); !d.empty()) return d + "/.cache/drillbond";
+  return (fs::temp_directory_path() / ("drillbond-cache-" + std::to_string(::getuid()))).string();
+}
+
+CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options) {
+  CodegenResult res;
+  const std::size_t terms = model.lowered_term_count();
+  if (terms > kCodegenMaxTerms) {
+    res.note = "codegen: " + std::to_string(terms) + " terms in the lowered program (limit " + std::to_string(kCodegenMaxTerms) +
+               "); running the interpreter";
+    return res;
+  }
+  std::string wanted = options.compiler.empty() ? codegen_env("DRILLBOND_CODEGEN_CC") : options.compiler;
+  std::string compiler;
+  if (wanted.empty()) {
+    for (const char* c : {"cc", "gcc", "clang"})
+      if (!(compiler = codegen_resolve(c)).empty()) break;
+    if (compiler.empty()) wanted = "cc";
+  } else {
+    compiler = codegen_resolve(wanted);
+  }
+  if (compiler.empty()) {
+    res.note = "codegen: no C compiler '" + wanted + "' found; running the interpreter";
+    return res;
+  }
+  const std::string body = model.generated_source();
+  const std::string body_fp = codegen_fingerprint(body), source = codegen_full_source(body);
+  std::string key_text = std::string(kCodegenAbi) + "\n" + codegen_compiler_identity(compiler) + "\n";
+  for (const auto& f : codegen_flags()) key_text += f + " ";
+  key_text += "\n" + source;
+  const std::string key = codegen_hex(codegen_fnv1a(key_text.data(), key_text.size()));
+
+  const std::string dir = codegen_cache_dir(options);
+  const std::string base = dir + "/rhs-" + key;
+  const std::string so = base + ".so", sum = base + ".sum";
+  res.library = so;
+
+  std::lock_guard<std::mutex> lock(codegen_mutex());
+  auto& loaded = codegen_loaded();
+  if (auto it = loaded.find(key); it != loaded.end())
+    if (auto rhs = it->second.lock()) {
+      model.use_generated_rhs(std::move(rhs));
+      res.active = true;
+      return res;
+    }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    res.note = "codegen: cannot create the cache folder " + dir + " (" + ec.message() + "); running the interpreter";
+    return res;
+  }
+  bool stale = fs::exists(so, ec) || fs::exists(sum, ec);
+  auto rhs = codegen_load(so, sum, body_fp);
+  if (!rhs) {
+    // Unique temporary names: other threads of other processes may build the same key at once.
+    static std::atomic<unsigned> counter{0};
+    const std::string tmp = base + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    const std::string src = tmp + ".c", obj = tmp + ".so", log = tmp + ".log";
+    const auto t0 = std::chrono::steady_clock::now();
+    int status = -1;
+    if (codegen_write_file(src, source)) status = codegen_run_compiler(compiler, src, obj, log);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string bytes;
+    const bool built = status == 0 && codegen_read_file(obj, bytes) && codegen_write_file(tmp + ".sum", codegen_checksum(bytes) + "\n");
+    if (!built) {
+      const std::string why = status == -1 ? "could not run it" : "exit " + std::to_string(status) + ": " + codegen_first_line(log);
+      res.note = "codegen: compiling the RHS with " + compiler + " failed (" + why + "); running the interpreter";
+      for (const auto& f : {src, obj, log, tmp + ".sum"}) fs::remove(f, ec);
+      return res;
+    }
+    fs::rename(obj, so, ec);
+    if (!ec) fs::rename(tmp + ".sum", sum, ec);
+    if (!ec) fs::rename(src, base + ".c", ec);  // kept next to the object for inspection
+    for (const auto& f : {src, obj, log, tmp + ".sum"}) fs::remove(f, ec);
+    rhs = codegen_load(so, sum, body_fp);
+    if (!rhs) {
+      res.note = "codegen: the compiled RHS " + so + " does not load; running the interpreter";
+      return res;
+    }
+    res.compiled = true;
+    std::ostringstream note;
+    note.precision(2);
+    note << std::fixed << "codegen: " << (stale ? "rebuilt an unusable cache entry, " : "") << "compiled the RHS in "
+         << seconds << " s (" << so << ")";
+    res.note = note.str();
+  }
+  loaded[key] = rhs;
+  model.use_generated_rhs(std::move(rhs));
+  res.active = true;
+  return res;
+}
+
+std::vector<std::string> write_codegen_source(const CompiledModel& model, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
+  const std::string src = dir + "/rhs.c", readme = dir + "/README.md";
+  if (!codegen_write_file(src, codegen_full_source(model.generated_source()))) throw std::runtime_error("cannot write " + src);
+  std::ostringstream md;
+  const auto st = model.lowered_stats();
+  md << "# Generated RHS\n\n"
+     << "`rhs.c` is the C source `--codegen on` compiles for this model (" << model.physical_state_count() << " states, "
+     << st.rows << " materialised rows, " << st.nonlinear_ops << " nonlinear ops, " << st.terms << " terms).\n\n"
+     << "* `v[k]` is bond-variable slot k; the comment on each line names it as `drillbond equations` does\n"
+     << "  (`e<n>`, `f<n>`: effort and flow of bond n; `q_<id>`, `p_<id>`: states).\n"
+     << "* `x[i]` is state i in the order of `drillbond equations` (\"States\"); `xdot[i]` its derivative.\n"
+     << "* A line `v[k] = ...` is one row of the lowered program: a slot a nonlinear op reads, as a linear\n"
+     << "  combination of states and earlier nonlinear outputs (every linear equation of `drillbond equations`\n"
+     << "  substituted in, constant coefficients as literals).\n"
+     << "* `op(run, K, ...)` runs equation K of the op program (a law, a source, a modulated ratio) through\n"
+     << "  the law object, which writes its output slots.\n"
+     << "* The `xdot[i] = ...` lines are the state equations with everything substituted; `+=` lines add the\n"
+     << "  terms that read nonlinear outputs.\n"
+     << "* The energy-audit quadratures are not in the generated code (the host sums them).\n\n"
+     << "Compile flags: `";
+  for (const auto& f : codegen_flags()) md << f << ' ';
+  md << "`. See docs/equation-generation.md, \"Generated code\".\n";
+  if (!codegen_write_file(readme, md.str())) throw std::runtime_error("cannot write " + readme);
+  return {src, readme};
+}
+
+}  // namespace drillbond

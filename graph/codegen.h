@@ -1,0 +1,67 @@
+#pragma once
+// Generated code for the RHS: the lowered program of a CompiledModel (docs/equation-generation.md,
+// "Generated code") written as C with its coefficients as literals, compiled by the system C compiler
+// into a shared object, cached on disk by a hash of the source, the compiler and the flags, and
+// loaded with dlopen. Nonlinear ops (laws, sources, modulated ratios) stay calls back into the law
+// objects. Anything that goes wrong (no compiler, compile error, unusable cache) leaves the model on
+// the interpreter and says why in one line; it never fails a run.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/compiled_model.h"
+
+namespace drillbond {
+
+struct CodegenOptions {
+  // C compiler: a name looked up in PATH or a path. Empty: $DRILLBOND_CODEGEN_CC, else cc, gcc, clang.
+  std::string compiler;
+  // Cache folder. Empty: $DRILLBOND_CODEGEN_CACHE, else $XDG_CACHE_HOME/drillbond, else ~/.cache/drillbond.
+  std::string cache_dir;
+};
+
+// Flags the generated source is compiled with (part of the cache key). -ffp-contract=off keeps the
+// products and sums rounded one by one, as in the interpreter, also on targets with FMA.
+const std::vector<std::string>& codegen_flags();
+
+// Models whose lowered program has more terms than this stay on the interpreter: the C compiler's
+// time grows faster than the program (a 2000-state chain has 6000 terms).
+constexpr std::size_t kCodegenMaxTerms = 200000;
+
+// A compiled RHS loaded from the cache. Immutable and shared by every run (and thread) of the same
+// source: the scratch it writes is the run's own vars.
+class GeneratedRhs {
+ public:
+  GeneratedRhs(void* handle, GeneratedRhsFn fn, std::string path) : handle_(handle), fn_(fn), path_(std::move(path)) {}
+  ~GeneratedRhs();
+  GeneratedRhs(const GeneratedRhs&) = delete;
+  GeneratedRhs& operator=(const GeneratedRhs&) = delete;
+  GeneratedRhsFn function() const { return fn_; }
+  const std::string& library_path() const { return path_; }
+
+ private:
+  void* handle_;
+  GeneratedRhsFn fn_;
+  std::string path_;
+};
+
+struct CodegenResult {
+  bool active = false;    // the model now runs the generated RHS
+  bool compiled = false;  // this call ran the compiler (false: loaded from the cache or already loaded)
+  std::string library;    // the shared object in the cache
+  std::string note;       // one line when inactive (why) or when a cache entry was rebuilt
+};
+
+// Generates, compiles (or finds in the cache) and loads the RHS of `model`, then switches the model
+// to it. Never throws for a missing compiler, a failed compile or a bad cache entry: the result says
+// why and the model stays on the interpreter.
+CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options = {});
+
+// The folder enable_codegen would use, after the environment is applied.
+std::string codegen_cache_dir(const CodegenOptions& options = {});
+
+// `drillbond codegen`: writes DIR/rhs.c (the source enable_codegen compiles) and DIR/README.md (how it
+// maps to `drillbond equations`). Returns the files written. Throws std::runtime_error on I/O errors.
+std::vector<std::string> write_codegen_source(const CompiledModel& model, const std::string& dir);
+
+}  // namespace drillbond
