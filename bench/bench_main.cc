@@ -5,6 +5,7 @@
 //   Run/...       whole runs of the contact model: 100 s simulated, output every 1 ms into a buffer
 //   Catalog/...   every method of integrator_catalog() on the contact model, events on/off
 //   Build/..., ChainRhs/...  model build time and RHS time vs size (chains of masses and springs)
+//   .../codegen   the same with the generated RHS (graph/codegen.h); Codegen/... its compile and load cost
 // `--smoke` (first argument) shortens everything for CI: one iteration each, 1 s runs, 0.2 s catalog runs.
 #include <benchmark/benchmark.h>
 
@@ -12,12 +13,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 #include <thread>
+
+#include <unistd.h>
 
 #include <boost/numeric/odeint.hpp>
 
 #include "bench/alloc_counter.h"
 #include "bench/models.h"
+#include "graph/codegen.h"
 #include "sim/integrator.h"
 
 namespace db = drillbond;
@@ -45,13 +51,27 @@ bn::SpanSpec contact_b() {
   return s;
 }
 
+// Generated code: one cache folder per benchmark process (the compile benchmarks use fresh ones).
+std::string bench_cache_dir() {
+  static const std::string d = "/tmp/drillbond_bench_codegen_" + std::to_string(::getpid());
+  return d;
+}
+bool use_codegen(benchmark::State& state, db::CompiledModel& m) {
+  db::CodegenOptions o;
+  o.cache_dir = bench_cache_dir();
+  const auto r = db::enable_codegen(m, o);
+  if (!r.active) fail(state, "codegen: " + r.note);
+  return r.active;
+}
+
 void set_alloc_counter(benchmark::State& state, long allocs) {
   state.counters["allocs_per_eval"] = benchmark::Counter(static_cast<double>(allocs) / static_cast<double>(state.iterations()));
 }
 
 // ---- 1. RHS --------------------------------------------------------------------------------------
 
-void rhs_framework(benchmark::State& state, bn::SpanModel& sm) {
+void rhs_framework(benchmark::State& state, bn::SpanModel& sm, bool codegen = false) {
+  if (codegen && !use_codegen(state, *sm.model)) return;
   const auto xh = bn::span_test_state(sm.params);
   std::vector<double> x(sm.model->state_size(), 0.0), dx(sm.model->state_size());
   for (std::size_t i = 0; i < xh.size(); ++i) x[sm.perm[i]] = xh[i];
@@ -94,7 +114,11 @@ void BM_Rhs_ContactA_RawExpression(benchmark::State& s) { auto m = bn::raw_span(
 void BM_Rhs_ContactA_Hand(benchmark::State& s) { rhs_hand(s, bn::span_params(contact_a())); }
 void BM_Rhs_Modal50x3_Framework(benchmark::State& s) { auto m = bn::load_span(contact_b()); rhs_framework(s, m); }
 void BM_Rhs_Modal50x3_Hand(benchmark::State& s) { rhs_hand(s, bn::span_params(contact_b())); }
+void BM_Rhs_ContactA_Codegen(benchmark::State& s) { auto m = bn::load_span(contact_a()); rhs_framework(s, m, true); }
+void BM_Rhs_Modal50x3_Codegen(benchmark::State& s) { auto m = bn::load_span(contact_b()); rhs_framework(s, m, true); }
 BENCHMARK(BM_Rhs_ContactA_Framework)->Name("Rhs/contact5/framework");
+BENCHMARK(BM_Rhs_ContactA_Codegen)->Name("Rhs/contact5/codegen");
+BENCHMARK(BM_Rhs_Modal50x3_Codegen)->Name("Rhs/modal50x3/codegen");
 BENCHMARK(BM_Rhs_ContactA_RawExpression)->Name("Rhs/contact5/framework_raw_expressionlaw");
 BENCHMARK(BM_Rhs_ContactA_Hand)->Name("Rhs/contact5/hand");
 BENCHMARK(BM_Rhs_Modal50x3_Framework)->Name("Rhs/modal50x3/framework");
@@ -106,11 +130,12 @@ std::vector<double> chain_state(std::size_t n) {
   return x;
 }
 
-void BM_Rhs_Chain_Framework(benchmark::State& state) {
+void rhs_chain(benchmark::State& state, bool codegen) {
   const auto n = static_cast<std::size_t>(state.range(0));
   db::CompileOptions o;
   o.energy_audit = false;
   auto m = db::CompiledModel::compile(bn::chain_graph(n), {}, o);
+  if (codegen && !use_codegen(state, *m)) return;
   const auto perm = bn::chain_perm(*m, n);
   bn::ChainRhs hand{n, 1.0, 1e4};
   const auto xh = chain_state(n);
@@ -132,6 +157,8 @@ void BM_Rhs_Chain_Framework(benchmark::State& state) {
   state.counters["ns_per_element"] = benchmark::Counter(static_cast<double>(m->graph().element_count()),
                                                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+void BM_Rhs_Chain_Framework(benchmark::State& state) { rhs_chain(state, false); }
+void BM_Rhs_Chain_Codegen(benchmark::State& state) { rhs_chain(state, true); }
 void BM_Rhs_Chain_Hand(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   bn::ChainRhs hand{n, 1.0, 1e4};
@@ -145,6 +172,7 @@ void BM_Rhs_Chain_Hand(benchmark::State& state) {
 }
 BENCHMARK(BM_Rhs_Chain_Framework)->Name("Rhs/chain/framework")->Arg(1000);
 BENCHMARK(BM_Rhs_Chain_Hand)->Name("Rhs/chain/hand")->Arg(1000);
+BENCHMARK(BM_Rhs_Chain_Codegen)->Name("Rhs/chain/codegen")->Arg(1000);
 
 // ---- 2. allocations per integrator step ---------------------------------------------------------
 
@@ -207,8 +235,9 @@ void run_counters(benchmark::State& state, long steps, long rhs, long events, do
   state.counters["w_end"] = checksum;
 }
 
-void BM_Run_Framework(benchmark::State& state, const std::string& method, bool events, bool audit) {
+void BM_Run_Framework(benchmark::State& state, const std::string& method, bool events, bool audit, bool codegen = false) {
   auto sm = bn::load_span(contact_a(), audit);
+  if (codegen && !use_codegen(state, *sm.model)) return;
   const std::size_t iw = sm.perm[2 * 5];
   std::vector<double> buf;
   RunStats r;
@@ -221,6 +250,44 @@ BENCHMARK_CAPTURE(BM_Run_Framework, rkm_noev, std::string("rk-merson"), false, f
 BENCHMARK_CAPTURE(BM_Run_Framework, rkm_audit, std::string("rk-merson"), true, true)->Name("Run/rk-merson/framework/events+audit")->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run_Framework, dp5, std::string("dopri5"), true, false)->Name("Run/dopri5/framework/events")->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run_Framework, dp5_noev, std::string("dopri5"), false, false)->Name("Run/dopri5/framework/no_events")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_Framework, dp5_cg, std::string("dopri5"), true, false, true)->Name("Run/dopri5/codegen/events")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run_Framework, dp5_noev_cg, std::string("dopri5"), false, false, true)->Name("Run/dopri5/codegen/no_events")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// First-run cost of --codegen (generate, compile in a child process, load) and a cached load (the
+// object is in the cache folder, no run holds it): wall time, since the compiler is another process.
+std::unique_ptr<db::CompiledModel> codegen_bench_model(int which) {
+  if (which == 2) {
+    db::CompileOptions o;
+    o.energy_audit = false;
+    return db::CompiledModel::compile(bn::chain_graph(1000), {}, o);
+  }
+  return bn::load_span(which == 0 ? contact_a() : contact_b()).model;
+}
+
+void BM_Codegen_Enable(benchmark::State& state, int which, bool cached) {
+  db::CodegenOptions co;
+  co.cache_dir = bench_cache_dir() + (cached ? "/cached" : "/fresh");
+  if (cached) db::enable_codegen(*codegen_bench_model(which), co);  // fills the cache, then unloads
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto m = codegen_bench_model(which);
+    if (!cached) std::filesystem::remove_all(co.cache_dir);
+    state.ResumeTiming();
+    const auto r = db::enable_codegen(*m, co);
+    state.PauseTiming();
+    if (!r.active) fail(state, "codegen: " + r.note);
+    if (cached && r.compiled) fail(state, "codegen: a cached load compiled");
+    state.counters["terms"] = static_cast<double>(m->lowered_term_count());
+    m.reset();  // unloads the object: the next iteration loads it from the cache file again
+    state.ResumeTiming();
+  }
+}
+BENCHMARK_CAPTURE(BM_Codegen_Enable, contact5_compile, 0, false)->Name("Codegen/compile/contact5")->Iterations(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Codegen_Enable, modal50x3_compile, 1, false)->Name("Codegen/compile/modal50x3")->Iterations(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Codegen_Enable, chain_compile, 2, false)->Name("Codegen/compile/chain/1000")->Iterations(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Codegen_Enable, contact5_cached, 0, true)->Name("Codegen/cached/contact5")->Iterations(10)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Codegen_Enable, modal50x3_cached, 1, true)->Name("Codegen/cached/modal50x3")->Iterations(10)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Codegen_Enable, chain_cached, 2, true)->Name("Codegen/cached/chain/1000")->Iterations(10)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_Run_HandSimbody(benchmark::State& state, bool events) {
   const auto p = bn::span_params(contact_a());
@@ -361,5 +428,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  std::error_code ec;
+  std::filesystem::remove_all(bench_cache_dir(), ec);
   return g_failed ? 1 : 0;
 }

@@ -68,77 +68,196 @@ struct CodegenTerm {
   double coef;
 };
 
-// sum coef * src[idx], left to right as the interpreter sums (coefficients +-1 need no product).
+// One assignment of the lowered program: dst[target] (= | +=) sum coef * src[idx].
+struct CodegenRow {
+  char dst;  // 'v' or 'd' (xdot)
+  bool add;
+  std::uint32_t target;
+  std::vector<CodegenTerm> terms;
+  std::string comment;
+};
+
+std::string codegen_coef_term(double c, char src, const std::string& index) {
+  if (c == 1.0) return std::string(1, src) + "[" + index + "]";
+  if (c == -1.0) return std::string("-") + src + "[" + index + "]";
+  return codegen_literal(c) + "*" + src + "[" + index + "]";
+}
+
+// sum coef * src[idx], left to right as the interpreter sums; coefficients +-1 need no product, and
+// a + (-c)*y is written a - c*y (the same value: negation is exact).
 void codegen_sum(std::ostream& os, const std::vector<CodegenTerm>& terms) {
   if (terms.empty()) { os << "0.0"; return; }
-  bool first = true;
-  for (const auto& t : terms) {
-    double c = t.coef;
-    if (!first) {
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    double c = terms[k].coef;
+    if (k) {
       os << (c < 0 ? " - " : " + ");
       if (c < 0) c = -c;
     }
-    if (c == 1.0) os << t.src << '[' << t.idx << ']';
-    else if (c == -1.0) os << '-' << t.src << '[' << t.idx << ']';
-    else os << codegen_literal(c) << '*' << t.src << '[' << t.idx << ']';
-    first = false;
+    os << codegen_coef_term(c, terms[k].src, std::to_string(terms[k].idx));
+  }
+}
+
+const char* codegen_dst(char dst) { return dst == 'd' ? "xdot" : "v"; }
+
+// Rows r and r + 1 continue a run with these strides (target and every index step by a constant).
+bool codegen_same_shape(const CodegenRow& a, const CodegenRow& b) {
+  if (a.dst != b.dst || a.add != b.add || a.terms.size() != b.terms.size()) return false;
+  for (std::size_t j = 0; j < a.terms.size(); ++j)
+    if (a.terms[j].src != b.terms[j].src) return false;
+  return true;
+}
+std::vector<std::int64_t> codegen_strides(const CodegenRow& a, const CodegenRow& b) {
+  std::vector<std::int64_t> d{static_cast<std::int64_t>(b.target) - a.target};
+  for (std::size_t j = 0; j < a.terms.size(); ++j) d.push_back(static_cast<std::int64_t>(b.terms[j].idx) - a.terms[j].idx);
+  return d;
+}
+
+std::string codegen_affine(std::int64_t base, std::int64_t stride) {
+  if (stride == 0) return std::to_string(base);
+  std::string s = std::to_string(base) + (stride < 0 ? " - " : " + ");
+  const std::int64_t m = stride < 0 ? -stride : stride;
+  return s + (m == 1 ? "i" : std::to_string(m) + "*i");
+}
+
+// Emits rows in order. A run of groups of P rows (P = 1..4: a chain's x' alternates p and q rows)
+// in which group g + 1 is group g with every target and index moved by a constant becomes a loop
+// of P statements (>= kCodegenMinLoop rows in all), with the coefficients as literals when every
+// group has the same ones and as a static table otherwise: straight-line code for thousands of rows
+// compiles slowly and runs out of the instruction cache. Rows keep their order and their sums.
+constexpr std::size_t kCodegenMinLoop = 8, kCodegenMaxPeriod = 4;
+
+// Number of groups of `period` rows from r that shift by constant strides (1 if none).
+std::size_t codegen_groups(const std::vector<CodegenRow>& rows, std::size_t r, std::size_t period,
+                           std::vector<std::vector<std::int64_t>>& strides) {
+  strides.assign(period, {});
+  if (r + 2 * period > rows.size()) return 1;
+  for (std::size_t q = 0; q < period; ++q) {
+    if (rows[r + q].terms.empty() || !codegen_same_shape(rows[r + q], rows[r + period + q])) return 1;
+    strides[q] = codegen_strides(rows[r + q], rows[r + period + q]);
+  }
+  std::size_t g = 2;
+  for (; r + (g + 1) * period <= rows.size(); ++g) {
+    bool ok = true;
+    for (std::size_t q = 0; q < period && ok; ++q) {
+      const auto& a = rows[r + (g - 1) * period + q];
+      const auto& b = rows[r + g * period + q];
+      ok = codegen_same_shape(a, b) && codegen_strides(a, b) == strides[q];
+    }
+    if (!ok) break;
+  }
+  return g;
+}
+
+void codegen_rows(std::ostream& body, std::ostream& tables, std::size_t& table_count, const std::vector<CodegenRow>& rows) {
+  std::vector<std::vector<std::int64_t>> strides, best_strides;
+  for (std::size_t r = 0; r < rows.size();) {
+    std::size_t period = 1, groups = 1;
+    for (std::size_t p = 1; p <= kCodegenMaxPeriod; ++p) {
+      const std::size_t g = codegen_groups(rows, r, p, strides);
+      if (g >= 2 && g * p > groups * period) { period = p; groups = g; best_strides = strides; }
+    }
+    if (groups * period < kCodegenMinLoop || groups < 3) {
+      const auto& row = rows[r++];
+      body << "  " << codegen_dst(row.dst) << "[" << row.target << "] " << (row.add ? "+= " : "= ");
+      codegen_sum(body, row.terms);
+      body << ";  /* " << row.comment << " */\n";
+      continue;
+    }
+    const std::size_t e = r + groups * period;
+    std::size_t width = 0;  // coefficients per group
+    for (std::size_t q = 0; q < period; ++q) width += rows[r + q].terms.size();
+    bool same_coefs = true;
+    for (std::size_t k = r + period; k < e && same_coefs; ++k)
+      for (std::size_t j = 0; j < rows[k].terms.size(); ++j) same_coefs = same_coefs && rows[k].terms[j].coef == rows[r + (k - r) % period].terms[j].coef;
+    std::string table;
+    if (!same_coefs) {
+      table = "k" + std::to_string(table_count++);
+      tables << "static const double " << table << "[" << groups * width << "] = {";
+      std::size_t c = 0;
+      for (std::size_t k = r; k < e; ++k)
+        for (const auto& t : rows[k].terms) tables << (c++ % 4 ? ", " : (c > 1 ? ",\n  " : "\n  ")) << codegen_literal(t.coef);
+      tables << "};\n";
+    }
+    body << "  for (long i = 0; i < " << groups << "; ++i) {  /* " << rows[r].comment << " .. " << rows[e - 1].comment << " */\n";
+    std::size_t offset = 0;
+    for (std::size_t q = 0; q < period; ++q) {
+      const auto& row = rows[r + q];
+      body << "    " << codegen_dst(row.dst) << "[" << codegen_affine(row.target, best_strides[q][0]) << "] " << (row.add ? "+= " : "= ");
+      for (std::size_t j = 0; j < row.terms.size(); ++j) {
+        const auto& t = row.terms[j];
+        const std::string index = codegen_affine(t.idx, best_strides[q][j + 1]);
+        if (same_coefs) {
+          double c = t.coef;
+          if (j) { body << (c < 0 ? " - " : " + "); if (c < 0) c = -c; }
+          body << codegen_coef_term(c, t.src, index);
+        } else {
+          body << (j ? " + " : "") << table << "[" << width << "*i + " << offset + j << "]*" << t.src << "[" << index << "]";
+        }
+      }
+      offset += row.terms.size();
+      body << ";\n";
+    }
+    body << "  }\n";
+    r = e;
   }
 }
 
 }  // namespace
 
 std::string CompiledModel::generated_source() const {
-  std::ostringstream os;
-  os << "/* drillbond generated RHS (" << kCodegenAbi << "): " << graph_.element_count() << " elements, " << n_states_
-     << " states.\n"
-        " * The lowered program of `drillbond equations` (docs/equation-generation.md, \"Generated code\"):\n"
-        " *   v[k]     bond-variable slot k (named in the comments as in `drillbond equations`: e<n>, f<n>),\n"
-        " *   x[i]     state i, xdot[i] its derivative,\n"
-        " *   op(...)  one nonlinear op (a law, a source, a modulated ratio) run by the law object itself.\n"
-        " * Rows with constant coefficients are written out; their terms are summed in the interpreter's order.\n"
-        " * xdot == 0: fill only what the event functions read. Energy-audit quadratures stay in the host. */\n";
-  os << "typedef void (*drillbond_op_fn)(void* run, unsigned op, double t, const double* x, double* v);\n\n";
-  os << "void drillbond_rhs(double t, const double* restrict x, double* restrict xdot, double* restrict v, void* run,\n"
-        "                  drillbond_op_fn op) {\n";
-  std::vector<CodegenTerm> terms;
+  std::ostringstream head, tables, body;
+  head << "/* drillbond generated RHS (" << kCodegenAbi << "): " << graph_.element_count() << " elements, " << n_states_
+       << " states.\n"
+          " * The lowered program of `drillbond equations` (docs/equation-generation.md, \"Generated code\"):\n"
+          " *   v[k]     bond-variable slot k (named in the comments as in `drillbond equations`: e<n>, f<n>),\n"
+          " *   x[i]     state i, xdot[i] its derivative,\n"
+          " *   op(...)  one nonlinear op (a law, a source, a modulated ratio) run by the law object itself.\n"
+          " * Rows with constant coefficients are written out (runs of rows of one shape as loops, their\n"
+          " * coefficients in tables k<n> when they differ); each row sums its terms in the interpreter's order.\n"
+          " * xdot == 0: fill only what the event functions read. Energy-audit quadratures stay in the host. */\n";
+  head << "typedef void (*drillbond_op_fn)(void* run, unsigned op, double t, const double* x, double* v);\n\n";
+  body << "void drillbond_rhs(double t, const double* restrict x, double* restrict xdot, double* restrict v, void* run,\n"
+          "                  drillbond_op_fn op) {\n";
+  std::size_t tables_used = 0;
+  std::vector<CodegenRow> rows;
   std::uint32_t r = 0;
   for (const LowStep& st : low_steps_) {
+    rows.clear();
     for (; r < st.row_end; ++r) {
       const LowRow& row = low_rows_[r];
-      terms.clear();
-      for (std::uint32_t k = row.begin; k < row.end; ++k) terms.push_back({k < row.mid ? 'x' : 'v', low_idx_[k], low_coef_[k]});
-      os << "  v[" << row.target << "] = ";
-      codegen_sum(os, terms);
-      os << ";  /* " << codegen_comment(slot_names_[row.target]) << " */\n";
+      CodegenRow cr{'v', false, row.target, {}, codegen_comment(slot_names_[row.target])};
+      for (std::uint32_t k = row.begin; k < row.end; ++k) cr.terms.push_back({k < row.mid ? 'x' : 'v', low_idx_[k], low_coef_[k]});
+      rows.push_back(std::move(cr));
     }
+    codegen_rows(body, tables, tables_used, rows);
     if (st.op == kNoOp) continue;
     const Op& op = ops_[st.op];
     const auto& el = graph_.element(op.element);
-    os << "  op(run, " << st.op << "u, t, x, v);  /* " << kind_name(el.kind) << " '" << codegen_comment(el.id) << "'";
+    body << "  op(run, " << st.op << "u, t, x, v);  /* " << kind_name(el.kind) << " '" << codegen_comment(el.id) << "'";
     if (op.kind == OpKind::LawN) {
-      os << ":";
-      for (std::uint32_t j = 0; j < op.arg_count; ++j) os << ' ' << codegen_comment(slot_names_[arg_slots_[op.arg_begin + op.arg_count + j]]);
+      body << ":";
+      for (std::uint32_t j = 0; j < op.arg_count; ++j) body << ' ' << codegen_comment(slot_names_[arg_slots_[op.arg_begin + op.arg_count + j]]);
     } else {
-      os << ": " << codegen_comment(slot_names_[op.out]);
+      body << ": " << codegen_comment(slot_names_[op.out]);
     }
-    os << " */\n";
+    body << " */\n";
   }
-  os << "  if (!xdot) return;\n";
+  body << "  if (!xdot) return;\n";
+  rows.clear();
   for (const XdotBlock& b : xd_blocks_) {
     for (std::size_t rr = 0; rr < b.rows; ++rr) {
-      const std::size_t target = b.contiguous ? b.target[0] + rr : b.target[rr];
+      const auto target = static_cast<std::uint32_t>(b.contiguous ? b.target[0] + rr : b.target[rr]);
       std::size_t begin = 0, end = 0;
       if (b.width == 0) { begin = b.ptr[rr]; end = b.ptr[rr + 1]; }
       else { begin = rr * b.width; end = begin + b.width; }
-      terms.clear();
-      for (std::size_t k = begin; k < end; ++k) terms.push_back({b.from_v ? 'v' : 'x', b.idx[k], b.coef[k]});
-      os << "  xdot[" << target << "] " << (b.add ? "+= " : "= ");
-      codegen_sum(os, terms);
-      os << ";  /* d" << codegen_comment(states_[target].name) << "/dt" << (b.add ? ", terms in v" : "") << " */\n";
+      CodegenRow cr{'d', b.add, target, {}, "d" + codegen_comment(states_[target].name) + "/dt" + (b.add ? ", terms in v" : "")};
+      for (std::size_t k = begin; k < end; ++k) cr.terms.push_back({b.from_v ? 'v' : 'x', b.idx[k], b.coef[k]});
+      rows.push_back(std::move(cr));
     }
   }
-  os << "}\n";
-  return os.str();
+  codegen_rows(body, tables, tables_used, rows);
+  body << "}\n";
+  return head.str() + tables.str() + (tables_used ? "\n" : "") + body.str();
 }
 
 void CompiledModel::use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs) {
