@@ -11,6 +11,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "graph/codegen.h"
 #include "sim/integrator.h"
@@ -260,6 +261,35 @@ TEST(Codegen, SecondLoadReusesTheCachedObject) {
   EXPECT_TRUE(r4.compiled);
   EXPECT_NE(r4.library, r3.library);
   EXPECT_EQ(runs_of(tools), 2);
+}
+
+// Threads building runs of one model at once: one compile, one loaded object, each run its own vars.
+TEST(Codegen, ConcurrentRunsShareOneCompile) {
+  if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
+  const std::string tools = fresh_dir("threads_tools");
+  CodegenOptions opt;
+  opt.cache_dir = fresh_dir("threads");
+  opt.compiler = counting_compiler(tools);
+  auto ref = xml::load_string(kKitchenSink, {});
+  const std::size_t n = ref.model->state_size();
+  std::vector<double> x(n), want(n);
+  ref.model->initial_state(x.data());
+  ref.model->derivatives(0.2, x.data(), want.data());
+  std::vector<std::vector<double>> got(4, std::vector<double>(n));
+  std::vector<int> active(4, 0);
+  std::vector<std::thread> pool;
+  for (int k = 0; k < 4; ++k)
+    pool.emplace_back([&, k] {
+      auto b = xml::load_string(kKitchenSink, {});
+      active[k] = enable_codegen(*b.model, opt).active;
+      for (int rep = 0; rep < 1000; ++rep) b.model->derivatives(0.2, x.data(), got[k].data());
+    });
+  for (auto& t : pool) t.join();
+  EXPECT_EQ(runs_of(tools), 1);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_TRUE(active[k]);
+    expect_close(got[k], want, 1e-14, "thread " + std::to_string(k));
+  }
 }
 
 TEST(Codegen, MissingOrFailingCompilerFallsBackToTheInterpreterWithANote) {
