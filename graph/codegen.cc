@@ -467,8 +467,12 @@ CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options
     const std::string tmp = base + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     const std::string src = tmp + ".c", obj = tmp + ".so", log = tmp + ".log";
     const auto t0 = std::chrono::steady_clock::now();
-    int status = -1;
-    if (codegen_write_file(src, source)) status = codegen_run_compiler(compiler, src, obj, log);
+    if (!codegen_write_file(src, source)) {
+      fs::remove(src, ec);
+      res.note = "codegen: cannot write to the cache folder " + dir + "; running the interpreter";
+      return res;
+    }
+    const int status = codegen_run_compiler(compiler, src, obj, log);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string bytes;
     const bool built = status == 0 && codegen_read_file(obj, bytes) && codegen_write_file(tmp + ".sum", codegen_checksum(bytes) + "\n");

@@ -308,6 +308,14 @@ TEST(Codegen, MissingOrFailingCompilerFallsBackToTheInterpreterWithANote) {
   const auto r2 = enable_codegen(*b.model, opt);
   EXPECT_FALSE(r2.active);
   EXPECT_NE(r2.note.find("failed (exit 1"), std::string::npos) << r2.note;
+  // A cache folder that cannot exist (under a device file): a note too.
+  CodegenOptions bad_dir;
+  bad_dir.cache_dir = "/dev/null/drillbond-cache";
+  if (have_c_compiler()) {
+    const auto r3 = enable_codegen(*b.model, bad_dir);
+    EXPECT_FALSE(r3.active);
+    EXPECT_NE(r3.note.find("cannot create the cache folder /dev/null/drillbond-cache"), std::string::npos) << r3.note;
+  }
   std::vector<double> x(b.model->state_size()), f(x.size());
   b.model->initial_state(x.data());
   b.model->derivatives(0.0, x.data(), f.data());
