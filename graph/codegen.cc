@@ -1,6 +1,7 @@
 #include "graph/codegen.h"
 
 #include <dlfcn.h>
+#include <signal.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -342,8 +343,12 @@ std::string codegen_first_line(const std::string& path) {
   return line;
 }
 
-// Runs the compiler with its output in `log`; returns its exit status (-1: could not start).
-int codegen_run_compiler(const std::string& compiler, const std::string& src, const std::string& out, const std::string& log) {
+constexpr int kCodegenTimedOut = -2;
+
+// Runs the compiler with its output in `log`; returns its exit status (-1: could not start,
+// kCodegenTimedOut: killed after `timeout` seconds, so a stuck compiler cannot hang a run).
+int codegen_run_compiler(const std::string& compiler, const std::string& src, const std::string& out, const std::string& log,
+                         double timeout) {
   std::vector<std::string> args{compiler};
   for (const auto& f : codegen_flags()) args.push_back(f);
   args.insert(args.end(), {"-o", out, src});
@@ -360,8 +365,18 @@ int codegen_run_compiler(const std::string& compiler, const std::string& src, co
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) return -1;
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return -1;
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+      return kCodegenTimedOut;
+    }
+    ::usleep(2000);
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
@@ -472,12 +487,16 @@ CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options
       res.note = "codegen: cannot write to the cache folder " + dir + "; running the interpreter";
       return res;
     }
-    const int status = codegen_run_compiler(compiler, src, obj, log);
+    const int status = codegen_run_compiler(compiler, src, obj, log, options.compile_timeout);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string bytes;
     const bool built = status == 0 && codegen_read_file(obj, bytes) && codegen_write_file(tmp + ".sum", codegen_checksum(bytes) + "\n");
     if (!built) {
-      const std::string why = status == -1 ? "could not run it" : "exit " + std::to_string(status) + ": " + codegen_first_line(log);
+      std::ostringstream timeout;
+      timeout << "killed after " << options.compile_timeout << " s";
+      const std::string why = status == -1                 ? "could not run it"
+                              : status == kCodegenTimedOut ? timeout.str()
+                                                           : "exit " + std::to_string(status) + ": " + codegen_first_line(log);
       res.note = "codegen: compiling the RHS with " + compiler + " failed (" + why + "); running the interpreter";
       for (const auto& f : {src, obj, log, tmp + ".sum"}) fs::remove(f, ec);
       return res;

@@ -18,6 +18,8 @@ struct CodegenOptions {
   std::string compiler;
   // Cache folder. Empty: $DRILLBOND_CODEGEN_CACHE, else $XDG_CACHE_HOME/drillbond, else ~/.cache/drillbond.
   std::string cache_dir;
+  // A compile that takes longer is killed and the run uses the interpreter.
+  double compile_timeout = 120.0;
 };
 
 // Flags the generated source is compiled with (part of the cache key). -ffp-contract=off keeps the

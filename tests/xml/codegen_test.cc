@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -321,6 +322,24 @@ TEST(Codegen, MissingOrFailingCompilerFallsBackToTheInterpreterWithANote) {
   b.model->derivatives(0.0, x.data(), f.data());
   for (double v : f) EXPECT_TRUE(std::isfinite(v));
   for (const auto& e : fs::directory_iterator(opt.cache_dir)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+TEST(Codegen, StuckCompilerIsKilledAfterTheTimeout) {
+  const std::string tools = fresh_dir("stuck_tools");
+  const std::string script = tools + "/stuck-cc";
+  std::ofstream(script) << "#!/bin/sh\nexec sleep 30\n";
+  ::chmod(script.c_str(), 0755);
+  auto b = xml::load_string(kKitchenSink, {});
+  CodegenOptions opt;
+  opt.cache_dir = fresh_dir("stuck");
+  opt.compiler = script;
+  opt.compile_timeout = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = enable_codegen(*b.model, opt);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.active);
+  EXPECT_NE(r.note.find("killed after 0.3 s"), std::string::npos) << r.note;
+  EXPECT_LT(seconds, 10.0);  // not the script's 30 s
 }
 
 TEST(Codegen, CorruptCachedObjectIsRebuiltNotLoaded) {
