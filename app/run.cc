@@ -11,6 +11,7 @@
 #include "app/h5_output.h"
 #include "app/output.h"
 #include "app/progress.h"
+#include "graph/codegen.h"
 
 #ifndef DRILLBOND_VERSION
 #define DRILLBOND_VERSION "unknown"
@@ -170,6 +171,10 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   const auto& sim = built.simulation;
   rep.simulation = sim;
   rec.format = sim.format;
+  if (sim.codegen) {
+    const auto cg = enable_codegen(model);
+    if (!cg.note.empty()) rep.notes.push_back(cg.note);
+  }
 
   IntegratorSettings is;
   is.method = sim.integrator;

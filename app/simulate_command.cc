@@ -51,7 +51,7 @@ struct SimulateArgs {
   std::vector<std::string> sets, probes;
   bool units_header = false;
   double t_end = 0, dt_out = 0, accuracy = 0, max_step = 0;
-  std::string integrator;
+  std::string integrator, codegen;
   std::optional<double> from;
   xml::SimulationOverrides settings;  // only the options given; validated with the model's values
   bool no_plots = false, quiet = false, no_events = false;
@@ -202,6 +202,8 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
                   "transient); default: the whole run");
   cmd->add_flag("--no-plots", args->no_plots, "Do not write plots");
   cmd->add_flag("--no-events", args->no_events, "Do not localise contact events");
+  cmd->add_option("--codegen", args->codegen, "on: compile the RHS to native code (cached; interpreter if no compiler); "
+                  "off: interpreter (overrides <simulation codegen>)")->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args, cmd, &exit_code] {
     auto given = [cmd](const char* option) { return cmd->count(option) > 0; };
@@ -211,6 +213,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
     if (given("--max-step")) args->settings.max_step = args->max_step;
     if (given("--integrator")) args->settings.integrator = args->integrator;
     if (given("--format")) args->settings.format = args->format;
+    if (given("--codegen")) args->settings.codegen = args->codegen == "on";
     exit_code = simulate(*args);
   });
 }

@@ -186,6 +186,7 @@ struct SweepPlan::Impl {
   std::vector<std::string> metric_units, header;
   std::vector<double> reference_lines;  // --vline values (first point's parameters)
   TimeWindow window;                    // simulate: the metrics' window (--from)
+  mutable std::atomic<bool> codegen_noted{false};  // the first point's codegen note (compiled / fallback), once
   bool modes = true;
 
   std::map<std::string, double> overrides_for(std::size_t index) const {
@@ -307,9 +308,12 @@ std::optional<SweepPoint> SweepPlan::compute(std::size_t index, const std::atomi
     ro.overrides = ov;
     ro.quiet = true;
     ro.interrupt = interrupt;
+    ro.simulation.codegen = p.o.codegen;
     ro.label = "point " + std::to_string(index);
     const auto rep = run_model(p.spec, ro);
     if (!rep.ok && interrupt && interrupt->load()) return std::nullopt;  // cut short by Ctrl-C: not a result
+    for (const auto& n : rep.notes)
+      if (n.rfind("codegen:", 0) == 0 && !p.codegen_noted.exchange(true) && !p.o.quiet) std::cerr << "note: " << n << "\n";
     for (const auto& m : p.metrics) {
       const double v = evaluate_metric(rep, m.expression, p.window);
       pr.y.push_back(v);

@@ -45,6 +45,7 @@ struct SweepOptions {
   std::optional<double> from;       // simulate: metrics over the samples with t >= from (steady state)
   std::vector<std::string> vlines;  // reference lines on the plots: expressions of the model's parameters
   const std::atomic<bool>* interrupt = nullptr;  // null: the CLI's Ctrl-C flag
+  std::optional<bool> codegen;  // --codegen on|off for simulate sweeps
 };
 
 // The largest grid a sweep runs (and the bound on point numbers merge accepts).

@@ -55,12 +55,17 @@ SimulationSettings evaluate_simulation(const ModelSpec& spec, const std::map<std
       sim.integrator = it->second.value;
       sim.in_file[S::Integrator] = it->second.where;
     }
-    if (const auto it = c.attributes.find("events"); it != c.attributes.end()) {
+    auto on_off = [&](S which, bool& out) {
+      const auto it = c.attributes.find(attribute_name(which));
+      if (it == c.attributes.end()) return;
       const auto& a = it->second;
-      if (a.value != "on" && a.value != "off") throw ModelError(a.where, "simulation events must be 'on' or 'off'");
-      sim.localize_events = a.value == "on";
-      sim.in_file[S::Events] = a.where;
-    }
+      if (a.value != "on" && a.value != "off")
+        throw ModelError(a.where, std::string("simulation ") + attribute_name(which) + " must be 'on' or 'off'");
+      out = a.value == "on";
+      sim.in_file[which] = a.where;
+    };
+    on_off(S::Events, sim.localize_events);
+    on_off(S::Codegen, sim.codegen);
     if (const auto it = c.attributes.find("format"); it != c.attributes.end()) {
       sim.format = it->second.value;
       sim.in_file[S::Format] = it->second.where;

@@ -63,6 +63,7 @@ const char* attribute_name(SimulationSetting s) {
     case SimulationSetting::MaxStep: return "max_step";
     case SimulationSetting::Events: return "events";
     case SimulationSetting::Format: return "format";
+    case SimulationSetting::Codegen: return "codegen";
   }
   return "?";
 }
@@ -76,6 +77,7 @@ const char* option_name(SimulationSetting s) {
     case SimulationSetting::MaxStep: return "--max-step";
     case SimulationSetting::Events: return "--no-events";
     case SimulationSetting::Format: return "--format";
+    case SimulationSetting::Codegen: return "--codegen";
   }
   return "?";
 }
@@ -89,6 +91,7 @@ void apply_overrides(SimulationSettings& s, const SimulationOverrides& o) {
   if (o.max_step) { s.max_step = *o.max_step; take(S::MaxStep); }
   if (o.integrator) { s.integrator = *o.integrator; take(S::Integrator); }
   if (o.format) { s.format = *o.format; take(S::Format); }
+  if (o.codegen) { s.codegen = *o.codegen; take(S::Codegen); }
   if (o.localize_events) { s.localize_events = *o.localize_events; take(S::Events); }
 }
 

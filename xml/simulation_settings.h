@@ -13,7 +13,7 @@
 
 namespace drillbond::xml {
 
-enum class SimulationSetting { TEnd, DtOut, Integrator, Accuracy, MaxStep, Events, Format };
+enum class SimulationSetting { TEnd, DtOut, Integrator, Accuracy, MaxStep, Events, Format, Codegen };
 
 const char* attribute_name(SimulationSetting s);  // "t_end", "dt_out", ... (<simulation> attributes)
 const char* option_name(SimulationSetting s);     // "--t-end", "--dt-out", ... (`simulate` options)
@@ -33,6 +33,7 @@ struct SimulationSettings {
   double max_step = 0.0;  // 0: no limit
   bool localize_events = true;
   std::string format = "csv";  // results files: csv (results.csv + energy.csv) or h5 (results.h5)
+  bool codegen = false;        // run the generated RHS (graph/codegen.h); the interpreter is the fallback
 
   std::map<SimulationSetting, SourceLocation> in_file;  // set by a <simulation> attribute, there
   std::set<SimulationSetting> from_command_line;        // set (last) by a command-line option
@@ -44,7 +45,7 @@ struct SimulationSettings {
 struct SimulationOverrides {
   std::optional<double> t_end, dt_out, accuracy, max_step;
   std::optional<std::string> integrator, format;
-  std::optional<bool> localize_events;
+  std::optional<bool> localize_events, codegen;
 };
 void apply_overrides(SimulationSettings& settings, const SimulationOverrides& overrides);
 
