@@ -159,12 +159,9 @@ void rk4_run(OdeSystem& sys, std::vector<double>& x, double t0, double h, long s
   return A;
 }
 
-// Undamped/damped natural frequencies [Hz] of the oscillatory eigenvalue pairs, ascending
-// (|Im lambda| / 2 pi of eigenvalues with Im > 0).
-// The matrix is balanced first (Osborne's diagonal similarity): stiffnesses ~1e10 N/m next to
-// inverse masses ~1e-3 1/kg make the unbalanced eigenproblem lose ~5 digits. Eigenvalues below
-// 1e-6 of the largest are the zero modes (rigid body, displacement sensor) and are dropped.
-[[maybe_unused]] std::vector<double> frequencies_hz(Eigen::MatrixXd A) {
+// Eigenvalues of A after balancing (Osborne's diagonal similarity): stiffnesses ~1e10 N/m next to
+// inverse masses ~1e-3 1/kg make the unbalanced eigenproblem lose ~5 digits.
+[[maybe_unused]] Eigen::VectorXcd balanced_eigenvalues(Eigen::MatrixXd A) {
   const Eigen::Index n = A.rows();
   for (int sweep = 0; sweep < 50; ++sweep) {
     bool changed = false;
@@ -180,11 +177,19 @@ void rk4_run(OdeSystem& sys, std::vector<double>& x, double t0, double h, long s
     if (!changed) break;
   }
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  return es.eigenvalues();
+}
+
+// Undamped/damped natural frequencies [Hz] of the oscillatory eigenvalue pairs, ascending
+// (|Im lambda| / 2 pi of eigenvalues with Im > 0), from the balanced eigenvalues. Eigenvalues below
+// 1e-6 of the largest are the zero modes (rigid body, displacement sensor) and are dropped.
+[[maybe_unused]] std::vector<double> frequencies_hz(const Eigen::MatrixXd& A) {
+  const Eigen::VectorXcd ev = balanced_eigenvalues(A);
   std::vector<double> f;
   double lmax = 0;
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) lmax = std::max(lmax, std::abs(es.eigenvalues()[i]));
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
-    const auto l = es.eigenvalues()[i];
+  for (Eigen::Index i = 0; i < ev.size(); ++i) lmax = std::max(lmax, std::abs(ev[i]));
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const auto l = ev[i];
     if (l.imag() > 1e-6 * lmax) f.push_back(l.imag() / (2 * std::numbers::pi));
   }
   std::sort(f.begin(), f.end());

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <functional>
 #include <map>
 #include <memory>
@@ -214,6 +215,38 @@ TEST(AxialRod, RodToRodChainIsOneLongerRod) {
   auto m2 = b.compile();
   const auto f2 = frequencies_hz(jacobian_of(*m2));
   EXPECT_NEAR(f2[0], f[0], 1e-9 * f[0]);
+}
+
+// Distributed damping c' per length on a uniform rod is mass-proportional once lumped (node damping
+// c' x tributary length, node mass rho A x the same length): C = alpha M, alpha = c' / (rho A). Every
+// mode of M u'' + alpha M u' + K u = 0 then has lambda = -alpha/2 +- i sqrt(w_n^2 - alpha^2/4)
+// (Rayleigh damping, Meirovitch "Elements of Vibration Analysis" 4.x), with w_n the undamped
+// free-free chain's (2 c / h) sin(n pi / 2N), and the rigid-body mode decays at -alpha. A factor on
+// the node dampers or a wrong end share shifts these; the energy audit would not see it.
+TEST(AxialRod, DistributedDampingGivesMassProportionalDecayRates) {
+  const double N = 10, c_prime = 2000.0;
+  Assembly a;
+  auto& rod = dynamic_cast<dc::AxialRod&>(a.add("AxialRod", "rod", collar(N, {{"damping_per_length", c_prime}})));
+  auto m = a.compile();
+  const double rho_A = 7850.0 * kPi * (0.2032 * 0.2032 - 0.0714 * 0.0714) / 4.0;
+  EXPECT_NEAR(rod.total_mass(), rho_A * 100.0, 1e-9 * rho_A * 100.0);
+  const double alpha = c_prime / rho_A, h = 100.0 / N;
+  const Eigen::VectorXcd ev = balanced_eigenvalues(jacobian_of(*m));
+  std::vector<std::complex<double>> upper;
+  std::size_t rigid = 0;
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const auto l = ev[i];
+    if (l.imag() > 1e-6) upper.push_back(l);
+    if (std::abs(l.imag()) <= 1e-6 && std::fabs(l.real() + alpha) < 1e-6 * alpha) ++rigid;
+  }
+  std::sort(upper.begin(), upper.end(), [](auto p, auto q) { return p.imag() < q.imag(); });
+  ASSERT_EQ(upper.size(), static_cast<std::size_t>(N));
+  EXPECT_EQ(rigid, 1u);
+  for (std::size_t n = 1; n <= upper.size(); ++n) {
+    const double wn = 2 * kWave / h * std::sin(static_cast<double>(n) * kPi / (2 * N));
+    EXPECT_NEAR(upper[n - 1].real(), -alpha / 2, 1e-7 * wn) << "mode " << n;
+    EXPECT_NEAR(upper[n - 1].imag(), std::sqrt(wn * wn - alpha * alpha / 4), 1e-7 * wn) << "mode " << n;
+  }
 }
 
 // Static hang-off: hoist spring k_h (with damping) at the top, a downward force F at the bottom.

@@ -114,9 +114,9 @@ TEST(BeamFe, SpringSupportStiffensAndRigidLimitPins) {
   auto m = span(2 * l, 20);
   m.springs.push_back({l, 1e12});
   const auto stiff = fe::solve_beam(m, 1);
-  EXPECT_NEAR(stiff.frequency_hz(0), omega_pp(1, l) / (2 * pi), 1e-3 * omega_pp(1, l));
+  EXPECT_NEAR(stiff.frequency_hz(0), omega_pp(1, l) / (2 * pi), 1e-3 * omega_pp(1, l) / (2 * pi));
   m.springs[0].second = 0.0;
-  EXPECT_NEAR(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 2 * l) / (2 * pi), 1e-4 * omega_pp(1, 2 * l));
+  EXPECT_NEAR(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 2 * l) / (2 * pi), 1e-4 * omega_pp(1, 2 * l) / (2 * pi));
 }
 
 TEST(BeamFe, SectionsChangeStiffness) {
@@ -125,7 +125,7 @@ TEST(BeamFe, SectionsChangeStiffness) {
   auto a = kCollar, b = kCollar;
   a.length = b.length = 10.0;
   m.sections = {a, b};
-  EXPECT_NEAR(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 20.0) / (2 * pi), 1e-4 * omega_pp(1, 20.0));
+  EXPECT_NEAR(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 20.0) / (2 * pi), 1e-4 * omega_pp(1, 20.0) / (2 * pi));
   m.sections[1] = fe::tube_section(10.0, 210e9, 7850.0, 0.2286, 0.0714);
   EXPECT_GT(fe::solve_beam(m, 1).frequency_hz(0), omega_pp(1, 20.0) / (2 * pi));
 }

@@ -80,9 +80,39 @@ TEST(ModalBeamSpan, FrequenciesUnderAxialLoadMatchClosedForm) {
       EXPECT_NEAR(w[n - 1], wn, 1e-9 * wn) << "P = " << P << ", mode " << n;
       EXPECT_NEAR(f[n - 1], wn / (2 * pi), 1e-12 * wn) << "frequency" << n << " output";
     }
-    if (P == 150e3) {
-      // Pinned value (same formula): f1 = 0.3772 Hz at 150 kN with mud (0.5920 Hz unloaded).
-      EXPECT_NEAR(f[0], 0.3772, 1e-4);
+  }
+}
+
+// Distributed viscous mud damping c_d per length on a pinned-pinned span: the modal equation of mode n
+// is (mu L/2) eta'' + (c_d L/2) eta' + k_n eta = 0 (projection of c_d w_t on sin(n pi s / L)), so every
+// mode decays at Re lambda = -c_d / (2 mu), whatever its frequency, and Im lambda = sqrt(w_n^2 -
+// (c_d / 2 mu)^2); with a modal damping ratio zeta on top, Re lambda = -zeta w_n - c_d / (2 mu).
+TEST(ModalBeamSpan, MudDampingDecaysEveryModeAtTheSameRate) {
+  const double mu = kRho * kA, c_d = 400.0, alpha = c_d / (2 * mu);
+  for (const double zeta : {0.0, 0.02}) {
+    Assembly a;
+    auto params = collar(0.0, 4, zeta);
+    params["mud_damping"] = c_d;
+    a.add("ModalBeamSpan", "bha", params, {{"contact", 10.4, {}}});
+    auto m = a.compile();
+    const std::size_t n = m->physical_state_count(), N = m->state_size();
+    std::vector<double> J(N * N);
+    ASSERT_TRUE(m->analytic_jacobian(0.0, std::vector<double>(N, 0.0).data(), J.data()));
+    Eigen::MatrixXd A(n, n);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t c = 0; c < n; ++c) A(r, c) = J[r * N + c];
+    const Eigen::VectorXcd ev = A.eigenvalues();
+    std::vector<std::complex<double>> upper;
+    for (Eigen::Index i = 0; i < ev.size(); ++i)
+      if (ev[i].imag() > 0) upper.push_back(ev[i]);
+    std::sort(upper.begin(), upper.end(), [](auto p, auto q) { return p.imag() < q.imag(); });
+    ASSERT_EQ(upper.size(), 4u);
+    for (int k = 1; k <= 4; ++k) {
+      const double wn = std::pow(k * pi / kL, 2) * std::sqrt(kEI / mu);
+      const double decay = zeta * wn + alpha;
+      EXPECT_NEAR(upper[k - 1].real(), -decay, 1e-9 * wn) << "zeta " << zeta << " mode " << k;
+      EXPECT_NEAR(upper[k - 1].imag(), std::sqrt(wn * wn * (1 - zeta * zeta) - alpha * alpha - 2 * zeta * wn * alpha), 1e-9 * wn)
+          << "zeta " << zeta << " mode " << k;
     }
   }
 }

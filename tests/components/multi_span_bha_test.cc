@@ -1,12 +1,15 @@
 // MultiSpanBha: FE modes exposed as a modal bond graph. Checks against closed forms (one pinned-pinned
-// span, Blevins table 8-1; Euler factor 1 - P/P_n), against a direct fe::solve_beam of the same BHA,
-// and the compiled model's own eigenvalues (both planes). RK4 below is local, independent of sim/.
+// span, Blevins table 8-1; Euler factor 1 - P/P_n; clamped-pinned and clamped-free shapes), against a
+// sine-series Galerkin written here for the buoyed-weight axial force (which end is compressed shows in
+// the shapes and, with stabilizers, in the frequencies), and the compiled model's own eigenvalues (both
+// planes). RK4 below is local, independent of sim/.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <map>
 #include <numbers>
 
@@ -15,6 +18,7 @@
 #include "components/multi_span_bha.h"
 #include "graph/compiled_model.h"
 #include "lateral_assembly.h"
+#include "sine_galerkin.h"
 
 namespace drillbond {
 namespace {
@@ -82,7 +86,7 @@ TEST(MultiSpanBha, SingleSpanMatchesClosedFormInBothPlanes) {
     auto& bha = a.get<dc::MultiSpanBha>("bha");
     for (std::size_t n = 1; n <= 4; ++n) {
       const double w = std::pow(n * pi / L, 2) * std::sqrt(kEI / kMu) * std::sqrt(1 - P / (n * n * Pcr));
-      EXPECT_NEAR(bha.frequency(n), w / (2 * pi), 2e-5 * w) << "P " << P << " mode " << n;
+      EXPECT_NEAR(bha.frequency(n), w / (2 * pi), 2e-5 * w / (2 * pi)) << "P " << P << " mode " << n;
       EXPECT_NEAR(bha.shape(n, 10.4), std::sin(n * pi * 10.4 / L) * (n == 1 ? 1.0 : std::copysign(1.0, bha.shape(n, 10.4) * std::sin(n * pi * 10.4 / L))), 1e-4);
     }
     a.connect("bha.mid.x", "ground");  // (no connection needed for eigenvalues; use_port only)
@@ -98,36 +102,76 @@ TEST(MultiSpanBha, SingleSpanMatchesClosedFormInBothPlanes) {
   }
 }
 
-TEST(MultiSpanBha, ThreeSpansAgreeWithDirectFeAndPinStabilizers) {
-  // 8 in collars, 12-1/4 in hole; stabilizers at 1, 10 and 28 m; 36 m of collars; WOB 100 kN.
+
+const double kMud = 1200.0, kG = 9.80665;
+// Mass per length with the annular added mud (Ca = 1) and the bore's mud, and the buoyed weight.
+const double kMuMud = kRho * kA + kMud * (pi * kDo * kDo / 4 + pi * kDi * kDi / 4);
+const double kWb = (kRho - kMud) * kG * kA;
+
+TEST(MultiSpanBha, WeightProfileMatchesSineGalerkinFrequenciesShapesAndBuckling) {
+  const double L = 40.0, W = 100e3;
+  const SineGalerkin ref{L, kEI, kMuMud, kWb, {}};
+  const auto [w2, a] = ref.modes(W);
+  auto p = one_span(L, W, 4);
+  p["include_weight"] = 1.0;
+  p["mud_density"] = kMud;
+  Assembly bha_a;
+  bha_a.add("MultiSpanBha", "bha", p);
+  auto& bha = bha_a.get<dc::MultiSpanBha>("bha");
+  EXPECT_NEAR(bha.axial_force(0.0), -W, 1e-6);
+  EXPECT_NEAR(bha.axial_force(L), -W + kWb * L, 1e-6);
+  for (std::size_t n = 1; n <= 4; ++n) {
+    const double f = hz(w2(static_cast<Eigen::Index>(n - 1)));
+    std::printf("weight profile mode %zu: component %.6f Hz, sine Galerkin %.6f Hz\n", n, bha.frequency(n), f);
+    EXPECT_NEAR(bha.frequency(n), f, 3e-5 * std::fabs(f)) << "mode " << n;  // FE (40 elements): 7e-6 at mode 4
+  }
+  // The bit end is the more compressed one: mode 1 bulges toward it. The ratio of the deflections a
+  // quarter from each end tells the ends apart (a uniform pinned beam's spectrum alone cannot).
+  const double ratio_ref = ref.shape(a, 0, L / 4) / ref.shape(a, 0, 3 * L / 4);
+  const double ratio = bha.shape(1, L / 4) / bha.shape(1, 3 * L / 4);
+  std::printf("mode 1 w(L/4)/w(3L/4): component %.6f, sine Galerkin %.6f\n", ratio, ratio_ref);
+  EXPECT_GT(ratio_ref, 1.05);
+  EXPECT_NEAR(ratio, ratio_ref, 1e-4 * ratio_ref);
+  // Buckling WOB: mode 1's w^2 changes sign there.
+  const double Wcr = ref.buckling_wob();
+  std::printf("buckling WOB: sine Galerkin %.1f N (uniform-force Euler load %.1f N)\n", Wcr, pi * pi * kEI / (L * L));
+  for (double frac : {0.99, 1.01}) {
+    p["wob"] = frac * Wcr;
+    Assembly b;
+    b.add("MultiSpanBha", "bha", p);
+    const double f1 = b.get<dc::MultiSpanBha>("bha").frequency(1);
+    EXPECT_EQ(f1 > 0, frac < 1) << "WOB " << frac << " W_cr: f1 = " << f1;
+    EXPECT_NEAR(f1, hz(ref.modes(frac * Wcr).first(0)), 1e-3 * std::fabs(f1));
+  }
+}
+
+TEST(MultiSpanBha, ThreeSpansMatchSineGalerkinAndPinStabilizers) {
+  // 8 in collars in 1200 kg/m^3 mud; stabilizers at 1, 10 and 28 m; 36 m of collars pinned at the top;
+  // WOB 100 kN. The stabilizers are placed unevenly, so reading the weight profile from the wrong end
+  // changes the frequencies.
+  const double L = 36.0, W = 100e3;
   Assembly a;
-  std::map<std::string, double> p = {{"section1_length", 36.0},  {"section1_outer_diameter", kDo},
+  std::map<std::string, double> p = {{"section1_length", L},      {"section1_outer_diameter", kDo},
                                      {"section1_inner_diameter", kDi}, {"stabilizer1_position", 1.0},
                                      {"stabilizer2_position", 10.0}, {"stabilizer3_position", 28.0},
-                                     {"wob", 100e3},               {"mud_density", 1200.0},
-                                     {"modes", 6.0},               {"top_condition", 2.0}};
+                                     {"wob", W},                   {"mud_density", kMud},
+                                     {"modes", 6.0}};
   a.add("MultiSpanBha", "bha", p, {{"s1", 5.5, {}}, {"s2", 19.0, {}}, {"stab", 10.0, {}}});
   auto& bha = a.get<dc::MultiSpanBha>("bha");
-  namespace fe = drillbond::components::fe;
-  fe::BeamModel model;
-  model.sections = {fe::tube_section(36.0, kE, kRho, kDo, kDi, 1200.0, 1.0)};
-  model.pinned_at = {1.0, 10.0, 28.0};
-  model.top = fe::EndCondition::Free;
-  model.elements_per_span = 20;
-  const fe::AxialForceProfile prof(100e3, kRho, 1200.0, model.sections);
-  model.axial_force = [prof](double s) { return prof.effective(s); };
-  const auto ref = fe::solve_beam(model, 6);
-  for (std::size_t n = 1; n <= 6; ++n) EXPECT_NEAR(bha.frequency(n), ref.frequency_hz(n - 1), 1e-12 * std::fabs(ref.frequency_hz(n - 1)));
+  const SineGalerkin ref{L, kEI, kMuMud, kWb, {1.0, 10.0, 28.0}, 120};
+  const auto [w2, shapes] = ref.modes(W);
+  for (std::size_t n = 1; n <= 6; ++n) {
+    const double f = hz(w2(static_cast<Eigen::Index>(n - 1)));
+    std::printf("three-span f%zu = %.5f Hz, sine Galerkin %.5f Hz\n", n, bha.frequency(n), f);
+    EXPECT_NEAR(bha.frequency(n), f, 2e-4 * std::fabs(f)) << "mode " << n;
+  }
   EXPECT_EQ(bha.shape(1, 10.0), 0.0);
-  EXPECT_NEAR(bha.axial_force(0.0), -100e3, 1e-6);
-  EXPECT_NEAR(bha.axial_force(36.0), -100e3 + (kRho - 1200.0) * 9.80665 * kA * 36.0, 1e-6);
-  EXPECT_NEAR(bha.participation(), ref.participation_sum(6), 1e-12);
+  EXPECT_NEAR(bha.axial_force(0.0), -W, 1e-6);
+  EXPECT_NEAR(bha.axial_force(L), -W + kWb * L, 1e-6);
   const auto notes = bha.notes();
   ASSERT_FALSE(notes.empty());
   EXPECT_TRUE(contains(notes[0], "f1 = ")) << notes[0];
   for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
-  for (std::size_t n = 1; n <= 6; ++n)
-    std::printf("three-span f%zu = %.5f Hz, participation so far %.4f\n", n, bha.frequency(n), ref.participation_sum(n));
   a.probe("part", "bha", "participation");
   a.probe("f1", "bha", "frequency1");
   auto m = a.compile();
@@ -135,6 +179,69 @@ TEST(MultiSpanBha, ThreeSpansAgreeWithDirectFeAndPinStabilizers) {
   m->sample_outputs(0, x.data(), out.data());
   EXPECT_NEAR(out[0], bha.participation(), 1e-15);
   EXPECT_NEAR(out[1], bha.frequency(1), 1e-15);
+}
+
+// End conditions at the bit (bit_condition), against the closed-form beam functions (Blevins table
+// 8-1): clamped-pinned beta_1 L = 3.926602, phi(x) = cosh bx - cos bx - sigma (sinh bx - sin bx),
+// sigma = (cosh bL - cos bL)/(sinh bL - sin bL); clamped-free beta_1 L = 1.875104, sigma =
+// (cosh bL + cos bL)/(sinh bL + sin bL); x from the clamped end. The shapes tell bit from top.
+TEST(MultiSpanBha, BitConditionFollowsClampedBeamFunctions) {
+  const double L = 20.0;
+  const auto phi = [](double bl, double sigma, double x) {
+    return std::cosh(bl * x) - std::cos(bl * x) - sigma * (std::sinh(bl * x) - std::sin(bl * x));
+  };
+  struct Case {
+    double bit, top, beta_l;
+    bool pinned_far_end;
+    bool clamped_at_bit;
+  };
+  for (const Case c : {Case{1, 0, 3.926602, true, true}, Case{0, 1, 3.926602, true, false}, Case{2, 1, 1.875104, false, false}}) {
+    auto p = one_span(L, 0.0, 2);
+    p["bit_condition"] = c.bit;
+    p["top_condition"] = c.top;
+    Assembly a;
+    a.add("MultiSpanBha", "bha", p);
+    auto& bha = a.get<dc::MultiSpanBha>("bha");
+    const double f = c.beta_l * c.beta_l / (L * L) * std::sqrt(kEI / kMu) / (2 * pi);
+    EXPECT_NEAR(bha.frequency(1), f, 1e-5 * f) << "bit " << c.bit << " top " << c.top;
+    const double bl = c.beta_l;
+    const double sigma = c.pinned_far_end ? (std::cosh(bl) - std::cos(bl)) / (std::sinh(bl) - std::sin(bl))
+                                          : (std::cosh(bl) + std::cos(bl)) / (std::sinh(bl) + std::sin(bl));
+    // x / L from the clamped end at s = L/4 and s = 3L/4.
+    const double x1 = c.clamped_at_bit ? 0.25 : 0.75, x2 = c.clamped_at_bit ? 0.75 : 0.25;
+    const double ratio_ref = phi(bl, sigma, x1) / phi(bl, sigma, x2);
+    EXPECT_NEAR(bha.shape(1, L / 4) / bha.shape(1, 3 * L / 4), ratio_ref, 1e-4 * std::fabs(ratio_ref))
+        << "bit " << c.bit << " top " << c.top;
+  }
+}
+
+// Modal damping ratio zeta: each mode's eigenvalue pair is lambda = -zeta w_n +- i w_n sqrt(1 - zeta^2),
+// w_n the pinned-pinned closed form (n pi / L)^2 sqrt(EI / mu), in both planes.
+TEST(MultiSpanBha, DampingRatioGivesModalDecay) {
+  const double L = 20.0, zeta = 0.05;
+  auto p = one_span(L, 0.0, 3);
+  p["damping_ratio"] = zeta;
+  Assembly a;
+  a.add("MultiSpanBha", "bha", p);
+  auto m = a.compile();
+  const std::size_t n = m->physical_state_count(), N = m->state_size();
+  std::vector<double> J(N * N);
+  ASSERT_TRUE(m->analytic_jacobian(0.0, std::vector<double>(N, 0.0).data(), J.data()));
+  Eigen::MatrixXd A(n, n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) A(r, c) = J[r * N + c];
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  std::vector<std::complex<double>> upper;
+  for (Eigen::Index i = 0; i < ev.size(); ++i)
+    if (ev[i].imag() > 0) upper.push_back(ev[i]);
+  std::sort(upper.begin(), upper.end(), [](auto x, auto y) { return x.imag() < y.imag(); });
+  ASSERT_EQ(upper.size(), 6u);  // 3 modes x 2 planes
+  for (std::size_t k = 0; k < 6; ++k) {
+    const double nn = static_cast<double>(k / 2 + 1);
+    const double wn = std::pow(nn * pi / L, 2) * std::sqrt(kEI / kMu);
+    EXPECT_NEAR(upper[k].real(), -zeta * wn, 2e-5 * wn) << k;
+    EXPECT_NEAR(std::abs(upper[k]), wn, 2e-5 * wn) << k;  // FE, 40 elements
+  }
 }
 
 TEST(MultiSpanBha, LowParticipationWarnsAndBadInputFails) {

@@ -1,32 +1,52 @@
-// The three-span study model through the whole XML path: builds, its linearised frequencies equal
-// the component's own FE frequencies (frequency<n> outputs), and a short run closes the energy audit.
+// The three-span study model through the whole XML path: without torque its linearised lowest
+// frequency equals an independent sine-series Galerkin of the same BHA (28 m of 8 in collars, pinned at
+// the bit, 1 m, 10 m and the top, WOB 100 kN, buoyed weight in 1200 kg/m^3 mud); the model's small
+// torque moves it by less than 1e-3; a short run closes the energy audit.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <numbers>
 
 #include "sim/integrator.h"
 #include "sim/linear_analysis.h"
 #include "xml/model_file.h"
+#include "sine_galerkin.h"
 
 namespace drillbond {
 namespace {
 
-TEST(MultiSpanXml, ThreeSpanModelFrequenciesAndEnergyAudit) {
-  auto built = xml::load_file(std::string(DRILLBOND_SOURCE_DIR) + "/models/three_span_bha.xml");
-  auto& m = *built.model;
-  ASSERT_GT(m.physical_state_count(), 8u);
-  // Frequency of mode 1 reported by the component (constant output) vs the compiled model's
-  // Jacobian eigenvalues: the bond graph must reproduce the FE eigen-analysis.
+double lowest_frequency_hz(CompiledModel& m) {
   std::vector<double> x(m.state_size());
   m.initial_state(x.data());
   Eigen::VectorXd x0 = Eigen::Map<Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
-  const auto modes = modes_from_matrix(linearize(m, 0.0, x0).A);
   double lowest = 1e300;
-  for (const auto& md : modes)
+  for (const auto& md : modes_from_matrix(linearize(m, 0.0, x0).A))
     if (md.oscillatory) lowest = std::min(lowest, md.frequency_hz);
-  // The study's table gives 1.572 Hz for mode 1 at WOB 100 kN (docs/studies/multi-span-bha.md).
-  EXPECT_NEAR(lowest, 1.572, 0.002);
+  return lowest;
+}
+
+TEST(MultiSpanXml, ThreeSpanModelFrequenciesAndEnergyAudit) {
+  const std::string path = std::string(DRILLBOND_SOURCE_DIR) + "/models/three_span_bha.xml";
+  constexpr double pi = std::numbers::pi;
+  const double Do = 0.2032, Di = 0.0714, rho = 7850, rho_m = 1200;
+  const double A = pi * (Do * Do - Di * Di) / 4, EI = 210e9 * pi * (std::pow(Do, 4) - std::pow(Di, 4)) / 64;
+  const double mu = rho * A + rho_m * (pi * Do * Do / 4 + pi * Di * Di / 4), w_b = (rho - rho_m) * 9.80665 * A;
+  const lateral_testing::SineGalerkin ref{28.0, EI, mu, w_b, {1.0, 10.0}, 120};
+  const double f1 = lateral_testing::hz(ref.modes(100e3).first(0));
+  xml::BuildOptions no_torque;
+  no_torque.overrides["TQ"] = 0.0;
+  const double f_plain = lowest_frequency_hz(*xml::load_file(path, no_torque).model);
+  std::printf("three-span model f1: %.6f Hz, sine Galerkin %.6f Hz\n", f_plain, f1);
+  // |lambda| / 2 pi of a mode with modal damping ratio zeta is its undamped frequency.
+  EXPECT_NEAR(f_plain, f1, 2e-4 * f1);
+  auto built = xml::load_file(path);
+  auto& m = *built.model;
+  ASSERT_GT(m.physical_state_count(), 8u);
+  const double f_torque = lowest_frequency_hz(m);
+  std::printf("with the model's 20 kN m torque: %.6f Hz\n", f_torque);
+  // Greenhill's critical torque of the 18 m span is ~6 MN m: 20 kN m splits the pair by ~4e-5 only.
+  EXPECT_NEAR(f_torque, f_plain, 1e-3 * f_plain);
   IntegratorSettings s;
   s.t_end = 0.5;
   s.dt_out = 0.01;

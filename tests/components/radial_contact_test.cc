@@ -66,6 +66,38 @@ TEST(RadialContact, FrictionOpposesSurfaceSliding) {
   EXPECT_EQ(e[1], 0.0);
 }
 
+// The component reads collar_radius and rpm into the friction law: a point mass in each plane
+// pressed d into the wall at +x, moving at v along +y. The wall pushes back K d along -x, and its
+// friction on the string is -mu K d tanh((r_c Omega + v) / v_reg) along +y (Omega = 2 pi rpm / 60,
+// the collar surface slides +y against the wall for counter-clockwise rotation). v_reg = r_c Omega
+// keeps tanh away from saturation, so a factor on r_c or Omega shows.
+TEST(RadialContact, CollarRadiusAndRpmSetTheSlidingSpeed) {
+  const double c = 0.01, K = 1e7, mu = 0.3, rc = 0.1016, rpm = 100, d = 0.004, mass = 50.0;
+  const double omega = 2 * std::numbers::pi * rpm / 60, vreg = rc * omega;
+  for (double v : {0.0, -0.5 * rc * omega, 0.8 * rc * omega}) {
+    Assembly a;
+    a.add("RadialContact", "wall",
+          {{"clearance", c}, {"stiffness", K}, {"exponent", 1.0}, {"friction", mu}, {"collar_radius", rc}, {"rpm", rpm},
+           {"friction_velocity", vreg}});
+    for (const char* pl : {"px", "py"}) {
+      a.graph.add_element(plain(pl, ElementKind::One));
+      a.graph.add_element(plain(std::string(pl) + ".I", ElementKind::I, std::make_shared<LinearLaw>(1 / mass, true), {0.0}));
+      a.graph.add_bond(pl, std::string(pl) + ".I");
+    }
+    a.connect("px", "wall.x");
+    a.connect("py", "wall.y");
+    auto m = a.compile();
+    const ModelLayout layout(*m);
+    std::vector<double> x(m->state_size(), 0.0), dx(m->state_size());
+    x[layout.state_index("wall.wall", 0)] = c + d;
+    x[layout.state_index("py.I")] = mass * v;
+    m->derivatives(0.0, x.data(), dx.data());
+    const double F = K * d;
+    EXPECT_NEAR(dx[layout.state_index("px.I")], -F, 1e-9 * F) << "v " << v;
+    EXPECT_NEAR(dx[layout.state_index("py.I")], -mu * F * std::tanh((rc * omega + v) / vreg), 1e-9 * F) << "v " << v;
+  }
+}
+
 std::map<std::string, double> bha_params() {
   return {{"section1_length", 20.0}, {"section1_outer_diameter", 0.2032}, {"section1_inner_diameter", 0.0714},
           {"include_weight", 0.0},   {"modes", 3.0},                      {"elements_per_span", 20.0},

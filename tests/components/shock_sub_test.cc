@@ -27,7 +27,8 @@ namespace {
 
 using namespace drillbond::axial_testing;
 // Base excitation: the top of the sub follows y(t) = Y sin(w t) (an Sf with velocity Y w cos(w t)),
-// a mass m hangs on the bottom. Steady state |X/Y| = |V_mass / V_base| =
+// a mass m hangs on the bottom. Steady state complex transmissibility X/Y = V_mass / V_base =
+// (1 + 2 i zeta r) / (1 - r^2 + 2 i zeta r) (Rao, "Mechanical Vibrations", 3.6), of modulus
 // sqrt[(1 + (2 zeta r)^2) / ((1 - r^2)^2 + (2 zeta r)^2)], r = w / w_n, w_n = sqrt(k/m),
 // zeta = c / (2 sqrt(k m)).  Time domain (RK4, h = T_min / 330), amplitude of the mass velocity
 // from the Fourier projection over the last 10 periods after 14 s (transient e^{-zeta w_n t} < e^-44).
@@ -63,11 +64,15 @@ TEST(ShockSub, TransmissibilityMatchesClosedFormInTimeDomain) {
       prev_t = t;
       prev_v = vm;
     });
-    const double amp = 2 * std::hypot(re, im) / (10 * T);
-    const double T_meas = amp / (Y * w);
-    const double T_exact = std::sqrt((1 + std::pow(2 * zeta * r, 2)) / (std::pow(1 - r * r, 2) + std::pow(2 * zeta * r, 2)));
-    std::printf("  r = %.4f  |T| measured %.6f  closed form %.6f\n", r, T_meas, T_exact);
-    EXPECT_NEAR(T_meas / T_exact, 1.0, 2e-4) << "r = " << r;
+    // v_mass = Re(V e^{i w t}) with V = 2 (re - i im) / (10 T); the base velocity is Re(Y w e^{i w t}).
+    const std::complex<double> T_meas = 2.0 * std::complex<double>(re, -im) / (10 * T) / (Y * w);
+    const std::complex<double> two_zeta_r(0.0, 2 * zeta * r);
+    const std::complex<double> T_exact = (1.0 + two_zeta_r) / (1.0 - r * r + two_zeta_r);
+    std::printf("  r = %.4f  T measured %.6f%+.6fi  closed form %.6f%+.6fi\n", r, T_meas.real(), T_meas.imag(),
+                T_exact.real(), T_exact.imag());
+    EXPECT_NEAR(std::abs(T_meas) / std::abs(T_exact), 1.0, 2e-4) << "r = " << r;
+    // The phase too: a sub wired backwards moves the mass in antiphase with the same amplitude.
+    EXPECT_NEAR(std::abs(T_meas / T_exact - 1.0), 0.0, 5e-4) << "r = " << r;
   }
 }
 
@@ -112,6 +117,29 @@ TEST(ShockSub, StaticCompressionUnderForceWithFixedBottom) {
   const auto audit = model->energy_audit(2.0, x.data());
   EXPECT_NEAR(audit.stored, 0.5 * F * F / k, 1e-6);
   EXPECT_LT(std::fabs(audit.residual), 1e-6 * audit.supplied);
+}
+
+// Static, the other end: the top unconnected (held fixed), a mass hanging on the bottom port under a
+// downward force F. The sub is stretched: stroke = -F/k (tension), force = -F, and the mass sits
+// F/k below its start. A sub whose bottom bond pointed the wrong way would report compression.
+TEST(ShockSub, StaticTensionUnderHangingLoadWithFixedTop) {
+  const double k = 2e6, F = 5e4, m = 100, c = 2e4;
+  Assembly a;
+  a.add("ShockSub", "ss", {{"stiffness", k}, {"damping", c}});
+  a.mass("bottom_mass", m);
+  a.element("load", ElementKind::Se, cst(F));
+  a.g.add_bond("load", "bottom_mass");
+  a.element("bottom_sensor", ElementKind::C, std::make_shared<LinearLaw>(0.0));  // integrates v, no force
+  a.g.add_bond("bottom_mass", "bottom_sensor");
+  a.connect("ss.bottom", "bottom_mass");
+  auto model = a.compile({{"stroke", "ss.stroke"}, {"force", "ss.force"}});
+  const std::size_t iu = ModelLayout(*model).state_index("bottom_sensor");
+  auto x = initial(*model);
+  rk4_run(*model, x, 0.0, 1e-4, 20000, [](double, const std::vector<double>&) {});  // 2 s, zeta w_n t = 200
+  const auto y = outputs(*model, 2.0, x);
+  EXPECT_NEAR(y[0], -F / k, 1e-9);
+  EXPECT_NEAR(y[1], -F, 1e-3);
+  EXPECT_NEAR(x[iu], F / k, 1e-9);
 }
 
 // The initial stroke parameter sets the spring state at t = 0.

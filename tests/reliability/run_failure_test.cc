@@ -65,8 +65,9 @@ TEST(NumericalFailure, BlowUpStopsWithExit3AndKeepsEarlierResults) {
   EXPECT_EQ(crash_marker(bad), "");
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.output.find("t = "), std::string::npos) << "the message names the time";
-  EXPECT_TRUE(bad.output.find("C1") != std::string::npos || bad.output.find("M") != std::string::npos)
-      << "the message names the state";
+  EXPECT_NE(bad.output.find("non-finite"), std::string::npos) << "the message says what went wrong";
+  EXPECT_TRUE(bad.output.find("(C 'C1')") != std::string::npos || bad.output.find("(I 'M')") != std::string::npos)
+      << "the message names the state and its element";
   EXPECT_NE(bad.output.find("results.csv.partial"), std::string::npos);
   expect_partial_csv(dir + "/results.csv.partial", 10, 0.01);
   EXPECT_TRUE(fs::exists(dir + "/run.partial.json"));

@@ -69,14 +69,5 @@ TEST(Allocations, SimbodyNoAllocationsPerOutput) {
   }
 }
 
-// Per-step allocations inside Simbody are only reported.
-TEST(Allocations, SimbodyReportOnly) {
-  for (const char* method : {"rk-merson", "cpodes-bdf"}) {
-    const long a_short = allocations_for(method, 0.2);
-    const long a_long = allocations_for(method, 0.44);
-    std::printf("[alloc] %s: %ld extra allocations for the longer run\n", method, a_long - a_short);
-  }
-}
-
 }  // namespace
 }  // namespace drillbond
