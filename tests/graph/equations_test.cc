@@ -62,6 +62,41 @@ TEST(Equations, JunctionSignsFollowBondDirections) {
   EXPECT_NEAR(xd[2], 3.0 * 0.75, 1e-15);  // dissipation stays positive with the reversed bond
 }
 
+TEST(Equations, ReversedStorageBondsKeepTheirPhysics) {
+  // A C and an I whose bonds point out of them: the state is still the integral of the flow / effort
+  // *into* the element, so the physics must not change with the drawing.
+  BondGraph g;
+  g.add_element(make("S", ElementKind::Sf, cst(2.0)));
+  g.add_element(make("C", ElementKind::C, lin(1.0)));
+  g.add_element(make("R", ElementKind::R, lin(4.0)));
+  g.add_element(make("z", ElementKind::Zero));
+  g.add_bond("S", "z");
+  g.add_bond("C", "z");  // reversed on purpose
+  g.add_bond("z", "R");
+  auto m = CompiledModel::compile(std::move(g));
+  const double x[] = {3.0, 0, 0};  // e = 3: the R takes 0.75, the C the rest of the source's 2
+  double xd[3];
+  m->derivatives(0.0, x, xd);
+  EXPECT_NEAR(xd[0], 2.0 - 0.75, 1e-15);
+  // Se(5) - 1 - {R(2), I(m = 1) with its bond reversed}. p is the momentum along the bond, so the
+  // junction velocity is v = -p/m, and the physics m v' = 5 - 2 v gives p' = -(5 - 2 v) = -7 at p = 1.
+  BondGraph h;
+  h.add_element(make("V", ElementKind::Se, cst(5.0)));
+  h.add_element(make("I", ElementKind::I, lin(1.0)));
+  h.add_element(make("R", ElementKind::R, lin(2.0)));
+  h.add_element(make("j", ElementKind::One));
+  h.add_bond("V", "j");
+  h.add_bond("I", "j");  // reversed on purpose
+  h.add_bond("j", "R");
+  auto mi = CompiledModel::compile(std::move(h));
+  const double y[] = {1.0, 0, 0};
+  double yd[3];
+  mi->derivatives(0.0, y, yd);
+  const double v = -y[0] / 1.0;
+  EXPECT_NEAR(yd[0], -(5.0 - 2.0 * v), 1e-15);
+  EXPECT_NEAR(mi->energy_audit(0.0, y).stored, 0.5, 1e-15);
+}
+
 TEST(Equations, TransformerAndGyratorConservePower) {
   // Se -> TF(n) -> GY(r) -> R: at every bond e*f is the same.
   const double V = 3.0, n = 2.0, r = 5.0, Rv = 7.0;

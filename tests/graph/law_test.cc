@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "graph/law.h"
 
@@ -25,6 +26,25 @@ TEST(ExpressionLaw, UsesInputTimeAndParameters) {
   EXPECT_NEAR(out, 2.0 * 3.375 + std::sin(0.3), 1e-14);
   EXPECT_TRUE(law.depends_on_time());
   EXPECT_FALSE(law.depends_on_state());
+}
+
+// The constants and helper functions an expression sees, against their definitions.
+TEST(ExpressionLaw, BuiltinConstantsAndFunctions) {
+  const auto eval = [](const std::string& text, double q) {
+    ExpressionLaw law(text, {"q"}, {});
+    double out = 0;
+    law.evaluate(&q, &out, {});
+    return out;
+  };
+  EXPECT_NEAR(eval("pi", 0.0), 3.14159265358979323846, 1e-15);
+  EXPECT_NEAR(eval("sin(pi/6)", 0.0), 0.5, 1e-15);
+  EXPECT_EQ(eval("pos(q)", -2.0), 0.0);
+  EXPECT_EQ(eval("pos(q)", 3.0), 3.0);
+  EXPECT_EQ(eval("step(q)", -1e-300), 0.0);
+  EXPECT_EQ(eval("step(q)", 1e-300), 1.0);
+  EXPECT_EQ(eval("sign(q)", -4.0), -1.0);
+  EXPECT_EQ(eval("clamp(q, -1, 2)", 5.0), 2.0);
+  EXPECT_EQ(eval("clamp(q, -1, 2)", -5.0), -1.0);
 }
 
 TEST(ExpressionLaw, NumericalEnergyMatchesClosedForm) {

@@ -32,6 +32,24 @@ TEST(Networks, RcChargingCurve) {
   EXPECT_NEAR(m->energy_audit(T, x.data()).residual, 0.0, 1e-10);
 }
 
+TEST(Networks, ParallelRcUnderCurrentSourceUsesConductance) {
+  // Sf(I) - 0 - {R, C}: the C sets the common effort, so the R takes conductance causality
+  // (f_R = e / R). q(t) = C I R (1 - exp(-t/RC)); the R dissipates (q/C)^2 / R.
+  const double I = 3.0, R = 0.5, C = 0.4, T = 1.0;
+  BondGraph g;
+  g.add_element(make("I", ElementKind::Sf, cst(I)));
+  g.add_element(make("R", ElementKind::R, lin(R)));
+  g.add_element(make("C", ElementKind::C, lin(1.0 / C, true)));
+  g.add_element(make("j", ElementKind::Zero));
+  g.add_bond("I", "j");
+  g.add_bond("j", "R");
+  g.add_bond("j", "C");
+  auto m = CompiledModel::compile(std::move(g));
+  const auto x = testing::rk4(*m, T, 2000);
+  EXPECT_NEAR(x[0], C * I * R * (1 - std::exp(-T / (R * C))), 1e-10);
+  EXPECT_NEAR(m->energy_audit(T, x.data()).residual, 0.0, 1e-10);
+}
+
 TEST(Networks, SeriesRlcUnderdampedStepResponse) {
   const double V = 1.0, L = 1.0, C = 0.5, R = 0.4;
   auto m = CompiledModel::compile(testing::rlc(V, L, C, R));
