@@ -185,6 +185,7 @@ def main():
         print(f"baseline: {len(names)} suites build and pass unmutated ({time.time() - t0:.0f} s)", flush=True)
 
     results = []
+    interrupted = False
     try:
         for k, m in enumerate(mutations, 1):
             path = os.path.join(REPO, m["file"])
@@ -209,6 +210,7 @@ def main():
                   f"{f'  <- {failed}: {detail}' if failed else ''} ({time.time() - t0:.0f} s)", flush=True)
     except Interrupted as e:
         print(f"\ninterrupted ({e}); sources restored, {len(results)} of {len(mutations)} mutations run", flush=True)
+        interrupted = True
 
     killed = sum(1 for r in results if r[1] == "killed")
     survived = [r for r in results if r[1] == "SURVIVED"]
@@ -220,8 +222,12 @@ def main():
         print(f"  survived: {m['file']} (list line {m['line']}): {m['why']}")
     print(f"build and test output: {log}")
     # Leave the build matching the restored sources (ccache makes this quick).
-    build_targets(build, [n for lib in SUITES for n in suites_for(build, lib, [], targets)], args.jobs, log)
-    return 1 if survived else 0
+    try:
+        build_targets(build, [n for lib in SUITES for n in suites_for(build, lib, [], targets)], args.jobs, log)
+    except Interrupted:
+        print("interrupted while rebuilding the unmutated suites; rebuild before using them", flush=True)
+        return 130
+    return 130 if interrupted else (1 if survived else 0)
 
 
 if __name__ == "__main__":
