@@ -47,6 +47,19 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   is.localize_events = sim.localize_events;
   is.t_end = sim.t_end;
   is.dt_out = sim.dt_out;
+  // Bad settings come from <simulation> (or the command line): point at the element when known, and
+  // refuse them before any output file is created.
+  const auto settings_error = [&spec](const std::invalid_argument& e) {
+    SourceLocation where{spec.file, 0};
+    for (const auto& c : spec.root.children)
+      if (c.tag == "simulation") where = c.where;
+    return ModelError(where, e.what());
+  };
+  try {
+    validate_settings(is);
+  } catch (const std::invalid_argument& e) {
+    throw settings_error(e);
+  }
 
   rep.header.push_back("time");
   rep.units.push_back("s");
@@ -94,11 +107,7 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   try {
     out = integrate(model, is, observer, opt.interrupt);
   } catch (const std::invalid_argument& e) {
-    // Bad settings come from <simulation> (or the command line): point at the element when known.
-    SourceLocation where{spec.file, 0};
-    for (const auto& c : spec.root.children)
-      if (c.tag == "simulation") where = c.where;
-    throw ModelError(where, e.what());
+    throw settings_error(e);
   }
   progress.finish();
   rep.stats = out.stats;

@@ -126,8 +126,9 @@ void run_cvode_impl(RunContext& ctx) {
   // Step-size floor: turns "no progress possible" (e.g. an infinite derivative) into an error return
   // instead of steps with t + h == t.
   const double t_scale = std::max({1.0, std::fabs(ctx.set.t_start), std::fabs(ctx.set.t_end)});
-  const double h_min = std::min(64 * std::numeric_limits<double>::epsilon() * t_scale,
-                                ctx.set.initial_step > 0 ? ctx.set.initial_step : 1.0);
+  const double h_min = std::min({64 * std::numeric_limits<double>::epsilon() * t_scale,
+                                 ctx.set.initial_step > 0 ? ctx.set.initial_step : 1.0,
+                                 ctx.set.max_step > 0 ? ctx.set.max_step : 1.0});
   check(CVodeSetMinStep(h.mem, h_min), "CVodeSetMinStep");
   if (ctx.set.max_step > 0) check(CVodeSetMaxStep(h.mem, ctx.set.max_step), "CVodeSetMaxStep");
   if (ctx.set.initial_step > 0) check(CVodeSetInitStep(h.mem, ctx.set.initial_step), "CVodeSetInitStep");

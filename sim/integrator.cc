@@ -1,11 +1,13 @@
 #include "sim/integrator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "sim/detail/run_context.h"
 
@@ -47,7 +49,16 @@ std::string valid_names() {
   return s;
 }
 
-void validate(const IntegratorSettings& s) {
+}  // namespace
+
+double minimum_max_step(const IntegratorSettings& s) {
+  const double t_scale = std::max({1.0, std::fabs(s.t_start), std::fabs(s.t_end)});
+  return std::max(1e-8 * (s.t_end - s.t_start), 1e-12 * t_scale);
+}
+
+void validate_settings(const IntegratorSettings& s) {
+  const IntegratorInfo* info = find_method(s.method);
+  if (!info) throw std::invalid_argument("unknown integration method '" + s.method + "'; valid names: " + valid_names());
   auto bad = [](const std::string& what) { throw std::invalid_argument("integrator settings: " + what); };
   if (!std::isfinite(s.t_start) || !std::isfinite(s.t_end)) bad("t_start and t_end must be finite");
   if (!(s.t_end > s.t_start))
@@ -57,11 +68,13 @@ void validate(const IntegratorSettings& s) {
   if (!(s.accuracy > 0 && s.accuracy < 1))
     bad("accuracy must be in (0, 1) (got " + sim_detail::format_time(s.accuracy) + ")");
   if (!(s.max_step >= 0) || !std::isfinite(s.max_step)) bad("max_step must be >= 0 (0 = no limit)");
+  if (s.max_step > 0 && s.max_step < minimum_max_step(s))
+    bad("max_step = " + sim_detail::format_time(s.max_step) + " is below the smallest allowed, " +
+        sim_detail::format_time(minimum_max_step(s)) + " (1e-8 of the span t_end - t_start, at least 1e-12 of |t|): it " +
+        "would force more than 1e8 steps or steps below the time resolution; use 0 for no limit or a larger max_step");
   if (!(s.initial_step >= 0) || !std::isfinite(s.initial_step)) bad("initial_step must be >= 0 (0 = automatic)");
   if ((s.t_end - s.t_start) / s.dt_out > 1e12) bad("more than 1e12 output intervals; increase dt_out");
 }
-
-}  // namespace
 
 const std::vector<IntegratorInfo>& integrator_catalog() { return kCatalog; }
 
@@ -87,21 +100,23 @@ long output_interval_count(const IntegratorSettings& s) {
 
 RunOutcome integrate(OdeSystem& system, const IntegratorSettings& settings, const Observer& observer,
                      const std::atomic<bool>* interrupt) {
+  validate_settings(settings);
   const IntegratorInfo* info = find_method(settings.method);
-  if (!info)
-    throw std::invalid_argument("unknown integration method '" + settings.method + "'; valid names: " + valid_names());
-  validate(settings);
   if (!observer) throw std::invalid_argument("integrate: observer must not be empty");
 
   const auto t0 = std::chrono::steady_clock::now();
   sim_detail::RunContext ctx(system, settings, observer, interrupt);
   ctx.stats.method = settings.method;
-  if (info->backend == "simbody")
-    sim_detail::run_simbody(ctx);
-  else if (info->backend == "odeint")
-    sim_detail::run_odeint(ctx);
-  else
-    sim_detail::run_cvode(ctx);
+  // No backend is handed a non-finite start: Simbody asserts on it, the others spin until the step
+  // size underflows. One check here covers every method.
+  if (ctx.check_start()) {
+    if (info->backend == "simbody")
+      sim_detail::run_simbody(ctx);
+    else if (info->backend == "odeint")
+      sim_detail::run_odeint(ctx);
+    else
+      sim_detail::run_cvode(ctx);
+  }
   RunOutcome out = ctx.finish();
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
@@ -133,6 +148,43 @@ bool RunContext::emit(const double* x) {
   if (!obs(t, x)) {
     stop(StopReason::ObserverStopped, t, "observer requested stop at t = " + format_time(t));
     return false;
+  }
+  return true;
+}
+
+bool RunContext::check_start() {
+  const double t = set.t_start;
+  std::vector<double> x(n), f(n), g(m);
+  sys.initial_state(x.data());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(x[i])) {
+      stop(StopReason::NonFiniteState, t,
+           "non-finite initial state " + sys.state_name(i) + " = " + format_time(x[i]) + " at t = " + format_time(t));
+      return false;
+    }
+  ++stats.rhs_evaluations;
+  sys.derivatives(t, x.data(), f.data());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(f[i])) {
+      const std::string name = sys.state_name(i);
+      if (emit(x.data()))
+        stop(StopReason::NonFiniteState, t,
+             "non-finite derivative d/dt " + name + " = " + format_time(f[i]) + " at t = " + format_time(t) +
+                 " (the initial state, " + name + " = " + format_time(x[i]) +
+                 "): the model cannot start; check sources and laws at t = " + format_time(t) +
+                 " (1/t, ln(t)) and the size of initial states and parameters");
+      return false;
+    }
+  if (m) {
+    sys.event_functions(t, x.data(), g.data());
+    for (std::size_t k = 0; k < m; ++k)
+      if (!std::isfinite(g[k])) {
+        if (emit(x.data()))
+          stop(StopReason::NonFiniteState, t,
+               "non-finite event function " + std::to_string(k) + " = " + format_time(g[k]) + " at t = " +
+                   format_time(t) + " (the initial state): the model cannot start");
+        return false;
+      }
   }
   return true;
 }

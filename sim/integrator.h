@@ -13,7 +13,7 @@ namespace drillbond {
 struct IntegratorSettings {
   std::string method = "dopri5";  // one of integrator_catalog()[i].name; why dopri5: docs/integrators.md
   double accuracy = 1e-6;            // relative and absolute tolerance, in (0, 1)
-  double max_step = 0;               // 0 = no limit
+  double max_step = 0;               // 0 = no limit, else >= minimum_max_step(settings)
   double initial_step = 0;           // 0 = backend chooses
   bool localize_events = true;       // localise sign changes of OdeSystem::event_functions
   double t_start = 0, t_end = 1, dt_out = 0.01;
@@ -43,9 +43,21 @@ using Observer = std::function<bool(double t, const double* x)>;
 
 // Integrates `system` from settings.t_start to settings.t_end. Throws std::invalid_argument for bad
 // settings or an unknown method name; every other failure is reported in the RunOutcome.
-// `interrupt` (may be null) is polled after every step.
+// Before any backend runs, the initial state and its derivative are checked: a non-finite value
+// there stops the run as NonFiniteState at t_start (after one observer call with the initial state
+// if that is finite), naming the state. `interrupt` (may be null) is polled after every step.
 RunOutcome integrate(OdeSystem& system, const IntegratorSettings& settings, const Observer& observer,
                      const std::atomic<bool>* interrupt = nullptr);
+
+// Throws std::invalid_argument (message starting "integrator settings: ") if `integrate` would
+// refuse the settings; lets callers check before they create output files.
+void validate_settings(const IntegratorSettings& settings);
+
+// Smallest accepted non-zero max_step: max(1e-8 * (t_end - t_start), 1e-12 * max(1, |t_start|,
+// |t_end|)). The first term caps the steps a max_step can force at 1e8 (the output-row limit); the
+// second keeps every step far above the time resolution of a double (t + h != t), which the
+// backends' minimum step size also needs.
+double minimum_max_step(const IntegratorSettings& settings);
 
 struct IntegratorInfo {
   std::string name, backend, description;

@@ -215,17 +215,24 @@ void run_simbody(RunContext& ctx) {
   if (ctx.set.initial_step > 0) integ->setInitialStepSize(ctx.set.initial_step);
   // A step-size floor turns "cannot make progress" into an exception (CPodes otherwise keeps taking
   // steps with t + h == t, e.g. at a time where the derivative is infinite).
+  // Simbody asserts (aborts) unless minimum <= maximum step; validate_settings keeps max_step far
+  // above this floor (minimum_max_step), the min() keeps the order whatever the settings.
   const double t_scale = std::max({1.0, std::fabs(ctx.set.t_start), std::fabs(ctx.set.t_end)});
-  integ->setMinimumStepSize(std::min(64 * std::numeric_limits<double>::epsilon() * t_scale,
-                                     ctx.set.initial_step > 0 ? ctx.set.initial_step : 1.0));
+  double min_step = std::min(64 * std::numeric_limits<double>::epsilon() * t_scale,
+                             ctx.set.initial_step > 0 ? ctx.set.initial_step : 1.0);
+  if (ctx.set.max_step > 0) min_step = std::min(min_step, ctx.set.max_step);
+  integ->setMinimumStepSize(min_step);
   // No final time: the last step may end beyond t_end (as with interpolated reports before), and the
   // output at t_end is interpolated inside it.
   integ->setAllowInterpolation(true);
   integ->setReturnEveryInternalStep(true);
 
   HermiteStep seg(ctx.n);
+  // Simbody asserts (aborts) when its step counters are read before a successful initialize().
+  bool initialized = false;
   try {
     integ->initialize(state);
+    initialized = true;
     {
       const SimTK::State& s0 = integ->getState();  // realized through Acceleration by initialize()
       sys.realize(s0, SimTK::Stage::Acceleration);
@@ -283,8 +290,10 @@ void run_simbody(RunContext& ctx) {
     for (char& c : what)
       if (c == '\n') c = ' ';
     const auto first = what.find_first_not_of(' ');
-    ctx.fail(integ->getAdvancedState().getTime(), first == std::string::npos ? what : what.substr(first));
+    ctx.fail(initialized ? integ->getAdvancedState().getTime() : ctx.set.t_start,
+             first == std::string::npos ? what : what.substr(first));
   }
+  if (!initialized) return;
   ctx.stats.steps = integ->getNumStepsTaken();
   ctx.stats.failed_steps = integ->getNumErrorTestFailures() + integ->getNumConvergenceTestFailures() +
                            integ->getNumRealizationFailures();

@@ -49,6 +49,9 @@ class RunContext {
   bool emit(const double* x);
 
   // --- stop conditions ----------------------------------------------------------------------
+  // Before any backend: the initial state, its derivative and the event functions at t_start must be
+  // finite. Otherwise emits the initial state (if finite), stops NonFiniteState and returns false.
+  bool check_start();
   // Checks x for NaN/Inf (stop -> NonFiniteState) and the interrupt flag. Returns false to stop.
   bool after_step(double t, const double* x);
   // The backend failed at time t (step size underflow, too many failures, exception ...).
