@@ -49,6 +49,12 @@ std::string valid_names() {
   return s;
 }
 
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 }  // namespace
 
 double minimum_max_step(const IntegratorSettings& s) {
@@ -69,8 +75,8 @@ void validate_settings(const IntegratorSettings& s) {
     bad("accuracy must be in (0, 1) (got " + sim_detail::format_time(s.accuracy) + ")");
   if (!(s.max_step >= 0) || !std::isfinite(s.max_step)) bad("max_step must be >= 0 (0 = no limit)");
   if (s.max_step > 0 && s.max_step < minimum_max_step(s))
-    bad("max_step = " + sim_detail::format_time(s.max_step) + " is below the smallest allowed, " +
-        sim_detail::format_time(minimum_max_step(s)) + " (1e-8 of the span t_end - t_start, at least 1e-12 of |t|): it " +
+    bad("max_step = " + short_number(s.max_step) + " is below the smallest allowed, " +
+        short_number(minimum_max_step(s)) + " (1e-8 of the span t_end - t_start, at least 1e-12 of |t|): it " +
         "would force more than 1e8 steps or steps below the time resolution; use 0 for no limit or a larger max_step");
   if (!(s.initial_step >= 0) || !std::isfinite(s.initial_step)) bad("initial_step must be >= 0 (0 = automatic)");
   if ((s.t_end - s.t_start) / s.dt_out > 1e12) bad("more than 1e12 output intervals; increase dt_out");

@@ -5,3 +5,5 @@ drillbond_test(reliability_corpus_tests SOURCES corpus_test.cc reliability_util.
 add_dependencies(reliability_corpus_tests drillbond)
 drillbond_test(reliability_run_tests SOURCES run_failure_test.cc reliability_util.cc)
 add_dependencies(reliability_run_tests drillbond)
+drillbond_test(reliability_crash_tests SOURCES crash_test.cc reliability_util.cc)
+add_dependencies(reliability_crash_tests drillbond)

@@ -1,0 +1,137 @@
+// Crashes, hangs and resource use, through the real binary (docs/reliability.md, "Crashes, hangs
+// and resources"): every one of these aborted, hung or ran out of memory before its fix.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "reliability_util.h"
+
+namespace fs = std::filesystem;
+using namespace drillbond::reliability;
+
+namespace {
+
+const std::string kModels = DRILLBOND_SOURCE_DIR "/tests/reliability/models";
+const std::string kExamples = DRILLBOND_SOURCE_DIR "/models";
+
+std::vector<std::string> integrator_names() {
+  // Asked of the binary itself, so a new integrator is covered without editing this test.
+  const RunResult r = run_drillbond({"integrators"}, ".");
+  std::vector<std::string> names;
+  std::istringstream is(r.output);
+  for (std::string line; std::getline(is, line);) {
+    std::istringstream ls(line);
+    std::string name;
+    if (ls >> name) names.push_back(name);
+  }
+  return names;
+}
+
+std::string last_line(const std::string& text) {
+  std::istringstream is(text);
+  std::string line, last;
+  while (std::getline(is, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+struct StartInput {
+  const char* tag;
+  std::vector<std::string> model_args;  // model file and --set overrides
+  const char* derivative;              // "d/dt <state> = <value>" expected in the message
+};
+
+const std::vector<StartInput>& start_inputs() {
+  static const std::vector<StartInput> inputs = {
+      {"inverse_time", {kModels + "/start_inverse_time.xml"}, "d/dt p_M (I 'M') = inf at t = 0"},
+      {"log_time", {kModels + "/start_log_time.xml"}, "d/dt p_M (I 'M') = -inf at t = 0"},
+      {"huge_state", {kModels + "/start_huge_state.xml"}, "d/dt p_M (I 'M') = -inf at t = 0"},
+      {"rpm_1e200",
+       {kExamples + "/single_span_contact.xml", "--case", "wob150", "--set", "rpm=1e200"},
+       "d/dt p_bha.mode1.mass (I 'bha.mode1.mass') = inf at t = 0"},
+  };
+  return inputs;
+}
+
+class NonFiniteStart : public ::testing::TestWithParam<std::tuple<std::size_t, std::string>> {};
+
+// Exit 3, the time and the state in the message, and marked partial files: the initial state as
+// the only row, then "# PARTIAL: <reason>"; run.partial.json says partial with t_stop 0.
+TEST_P(NonFiniteStart, Exits3WithTheStateAndMarkedPartials) {
+  const StartInput& in = start_inputs()[std::get<0>(GetParam())];
+  const std::string method = std::get<1>(GetParam());
+  const std::string dir = make_temp_dir("start");
+  std::vector<std::string> args = {"simulate"};
+  args.insert(args.end(), in.model_args.begin(), in.model_args.end());
+  for (const char* a : {"-o", "out", "--no-plots", "-q", "--integrator"}) args.push_back(a);
+  args.push_back(method);
+  const RunResult r = run_drillbond(args, dir);
+  SCOPED_TRACE(r.output);
+  EXPECT_EQ(crash_marker(r), "");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.output.find(in.derivative), std::string::npos);
+  const bool cased = in.model_args.size() > 1;
+  const std::string out = dir + (cased ? "/out/wob150" : "/out");
+  const std::string csv = read_file(out + "/results.csv.partial");
+  EXPECT_EQ(csv.find("\n0,"), csv.find('\n')) << "first row is t = 0:\n" << csv;
+  EXPECT_EQ(last_line(csv).rfind("# PARTIAL: non-finite derivative d/dt", 0), 0u) << csv;
+  EXPECT_EQ(last_line(read_file(out + "/energy.csv.partial")).rfind("# PARTIAL: ", 0), 0u);
+  const std::string js = read_file(out + "/run.partial.json");
+  EXPECT_NE(js.find("\"status\": \"partial\""), std::string::npos) << js;
+  EXPECT_NE(js.find("\"t_stop\": 0,"), std::string::npos) << js;
+  EXPECT_FALSE(fs::exists(out + "/results.csv"));
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIntegrator, NonFiniteStart,
+                         ::testing::Combine(::testing::Range<std::size_t>(0, 4),
+                                            ::testing::ValuesIn(integrator_names())),
+                         [](const auto& p) {
+                           std::string s = std::string(start_inputs()[std::get<0>(p.param)].tag) + "_" +
+                                           std::get<1>(p.param);
+                           for (char& c : s)
+                             if (c == '-') c = '_';
+                           return s;
+                         });
+
+TEST(NonFiniteStart, CoversAllFifteenIntegrators) { EXPECT_EQ(integrator_names().size(), 15u); }
+
+class TinyMaxStep : public ::testing::TestWithParam<std::string> {};
+
+// max_step below 1e-8 of the span, from the command line (1e-13) or the XML (1e-300): a bad setting,
+// exit 1 naming <simulation>'s line, and nothing written.
+TEST_P(TinyMaxStep, IsRefusedBeforeAnythingIsWritten) {
+  const std::string dir = make_temp_dir("maxstep");
+  const RunResult cli = run_drillbond({"simulate", kExamples + "/rlc.xml", "-o", "cli", "--no-plots", "-q",
+                                       "--integrator", GetParam(), "--max-step", "1e-13"},
+                                      dir);
+  const RunResult xml = run_drillbond(
+      {"simulate", kModels + "/tiny_max_step.xml", "-o", "xml", "--no-plots", "-q", "--integrator", GetParam()}, dir);
+  for (const RunResult* r : {&cli, &xml}) {
+    SCOPED_TRACE(r->output);
+    EXPECT_EQ(crash_marker(*r), "");
+    EXPECT_EQ(r->exit_code, 1);
+    EXPECT_NE(r->output.find("is below the smallest allowed"), std::string::npos);
+  }
+  EXPECT_NE(cli.output.find("rlc.xml:16: error: integrator settings: max_step = 1e-13 is below the smallest allowed, 1e-07 (1e-8 of the span"),
+            std::string::npos);
+  EXPECT_NE(xml.output.find("tiny_max_step.xml:9: error: integrator settings: max_step = 1e-300"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/cli"));
+  EXPECT_FALSE(fs::exists(dir + "/xml"));
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIntegrator, TinyMaxStep, ::testing::ValuesIn(integrator_names()),
+                         [](const auto& p) {
+                           std::string s = p.param;
+                           for (char& c : s)
+                             if (c == '-') c = '_';
+                           return s;
+                         });
+
+}  // namespace
