@@ -16,6 +16,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "app/commands.h"
@@ -29,6 +30,9 @@
 namespace drillbond::app {
 
 namespace {
+
+// Sweep points are CPU-bound: threads beyond a few per core only cost stacks and switching.
+unsigned max_sweep_threads() { return 4 * std::max(1u, std::thread::hardware_concurrency()); }
 
 bool parse_number(const std::string& s, double& v) {
   if (s.empty()) return false;
@@ -291,8 +295,12 @@ int run_sweep(const SweepOptions& o) {
   if (!partial) throw std::runtime_error("cannot write " + partial_path);
   partial << join(header) << "\n" << std::flush;
 
-  unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
+  const unsigned threads_asked = o.threads, threads_max = max_sweep_threads();
+  unsigned threads = threads_asked ? std::min(threads_asked, threads_max) : std::thread::hardware_concurrency();
   if (threads == 0) threads = 1;
+  if (threads_asked > threads_max && !o.quiet)
+    std::cerr << "note: -j " << threads_asked << " capped at " << threads_max
+              << " threads (4 per hardware thread; more only add memory and switching)\n";
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(points.size(), 1)));
 
   std::vector<std::optional<PointResult>> results(points.size());
@@ -328,7 +336,25 @@ int run_sweep(const SweepOptions& o) {
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+    pool.reserve(threads);
+    std::string thread_error;
+    for (unsigned t = 0; t < threads; ++t) {
+      try {
+        pool.emplace_back(worker);
+      } catch (const std::system_error& e) {
+        // Out of threads or memory for their stacks: go on with the workers that started (they
+        // share one queue), or in this thread if none did. Joining before anything else avoids
+        // std::terminate from a joinable thread.
+        thread_error = e.what();
+        break;
+      }
+    }
+    if (!thread_error.empty()) {
+      std::cerr << "warning: could not start sweep thread " << pool.size() + 1 << " of " << threads << " ("
+                << thread_error << "); continuing with " << std::max<std::size_t>(pool.size(), 1) << "\n";
+      threads = static_cast<unsigned>(std::max<std::size_t>(pool.size(), 1));
+    }
+    if (pool.empty()) worker();
     for (auto& t : pool) t.join();
   }
   progress.finish();

@@ -2,6 +2,9 @@
 // and resources"): every one of these aborted, hung or ran out of memory before its fix.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,6 +33,29 @@ std::vector<std::string> integrator_names() {
     if (ls >> name) names.push_back(name);
   }
   return names;
+}
+
+// Runs `sh -c PREFIX; drillbond ARGS` in cwd (for limits set with ulimit), output and exit code.
+RunResult run_with_shell_prefix(const std::string& prefix, const std::vector<std::string>& args,
+                                const std::string& cwd) {
+  std::string cmd = "cd " + quote(cwd) + " && " + prefix + " && timeout -s KILL 60 " + quote(drillbond_binary());
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd = "sh -c " + quote(cmd) + " 2>&1 </dev/null";
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
+  const int status = pclose(p);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  return r;
+}
+
+std::size_t line_count(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
 }
 
 std::string last_line(const std::string& text) {
@@ -133,5 +159,36 @@ INSTANTIATE_TEST_SUITE_P(EveryIntegrator, TinyMaxStep, ::testing::ValuesIn(integ
                              if (c == '-') c = '_';
                            return s;
                          });
+
+// -j far beyond the machine is capped (a note says so) instead of trying to start 20000 threads.
+TEST(SweepThreads, HugeJobCountIsCapped) {
+  const std::string dir = make_temp_dir("sweepj");
+  const RunResult r = run_drillbond(
+      {"sweep", kExamples + "/rlc.xml", "--range", "R=1:3:40", "--analysis", "modes", "-o", "sw", "-j", "20000", "--no-plots"},
+      dir);
+  SCOPED_TRACE(r.output);
+  EXPECT_EQ(crash_marker(r), "");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("note: -j 20000 capped at"), std::string::npos);
+  EXPECT_EQ(line_count(read_file(dir + "/sw/sweep.csv")), 41u);  // header + 40 points
+  fs::remove_all(dir);
+}
+
+// Thread creation that fails (here: 1 GB stacks under a 3 GB address-space limit, so only about
+// two threads fit) is not std::terminate: the sweep goes on with the threads it has and every
+// point is computed. Before the fix: "terminate called without an active exception", exit 134.
+TEST(SweepThreads, FailedThreadCreationContinuesWithFewerThreads) {
+  const std::string dir = make_temp_dir("sweepfail");
+  const RunResult r = run_with_shell_prefix(
+      "ulimit -s 1000000 && ulimit -v 3000000",
+      {"sweep", kExamples + "/rlc.xml", "--range", "R=1:3:20", "--analysis", "simulate", "-o", "sw", "-j", "8", "--no-plots"},
+      dir);
+  SCOPED_TRACE(r.output);
+  EXPECT_EQ(crash_marker(r), "");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("warning: could not start sweep thread"), std::string::npos);
+  EXPECT_EQ(line_count(read_file(dir + "/sw/sweep.csv")), 21u);
+  fs::remove_all(dir);
+}
 
 }  // namespace
