@@ -22,6 +22,9 @@ int run_cli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kUsage;
+  } catch (const Cancelled& e) {
+    std::cerr << "drillbond: " << e.what() << "\n";
+    return kInterrupted;
   } catch (const ModelError& e) {
     std::cerr << e.what() << "\n";
     return kModelError;

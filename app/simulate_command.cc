@@ -1,4 +1,6 @@
-#include <csignal>
+#include <signal.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <iostream>
 
@@ -9,18 +11,40 @@
 
 namespace drillbond::app {
 
-std::atomic<bool>& interrupt_flag() {
-  static std::atomic<bool> flag{false};
-  return flag;
-}
+std::atomic<bool>& interrupt_flag() { return cancel_flag(); }
 
 namespace {
-extern "C" void on_signal(int) { interrupt_flag().store(true); }
+
+// The first SIGINT/SIGTERM sets the cancellation flag that every long loop polls and arms a
+// watchdog: a phase that cannot poll (one LAPACK call on a large matrix, a read blocked on a FIFO)
+// is ended by SIGALRM after kCancelGraceSeconds. A second signal ends the program at once.
+constexpr unsigned kCancelGraceSeconds = 3;
+
+void exit_interrupted(const char* why) {
+  (void)!::write(2, why, __builtin_strlen(why));  // async-signal-safe
+  ::_exit(kInterrupted);
+}
+
+extern "C" void on_signal(int) {
+  if (cancel_flag().exchange(true)) exit_interrupted("drillbond: interrupted (second signal)\n");
+  ::alarm(kCancelGraceSeconds);
+}
+
+extern "C" void on_watchdog(int) {
+  exit_interrupted("drillbond: interrupted (a phase that cannot be cancelled did not stop within 3 s)\n");
+}
+
 }  // namespace
 
 void install_signal_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  struct sigaction sa {};
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocking read returns EINTR and its loop sees the flag
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sa.sa_handler = on_watchdog;
+  sigaction(SIGALRM, &sa, nullptr);
 }
 
 std::map<std::string, double> parse_sets(const std::vector<std::string>& sets) {

@@ -448,12 +448,13 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
   std::map<long, std::pair<std::string, std::string>> rows;  // point -> (line, file)
   for (const auto& f : files) {
     std::ifstream in(f);
+    throw_if_cancelled("merge reading");  // opening a FIFO without a writer returns on a signal
     if (!in) throw std::runtime_error("cannot read " + f);
     std::string line, h;
     bool have_header = false;
     long line_no = 0;
     while (std::getline(in, line)) {
-      ++line_no;
+      if (++line_no % 4096 == 0) throw_if_cancelled("merge reading");
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty() || line[0] == '#') continue;
       if (!have_header) {
@@ -472,6 +473,7 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
       if (!inserted)
         throw std::runtime_error("point " + std::to_string(p) + " appears twice: in " + it->second.second + " and in " + f);
     }
+    throw_if_cancelled("merge reading");  // a read cut short by a signal ends the loop like EOF
     if (!have_header) throw std::runtime_error(f + ": empty file (no header)");
   }
   std::string text = header + "\n";

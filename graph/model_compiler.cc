@@ -12,6 +12,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "graph/cancellation.h"
 #include "graph/compiled_model.h"
 
 namespace drillbond {
@@ -50,15 +51,23 @@ class ModelCompiler {
   ModelCompiler(CompiledModel& m, const CompileOptions& options) : m_(m), g_(m.graph_) { m_.audit_ = options.energy_audit; }
 
   void run() {
+    throw_if_cancelled("causal assignment");
     m_.causality_ = assign_causality(g_);
+    throw_if_cancelled("equation compilation");
     m_.bonds_of_.resize(g_.element_count());
     for (std::size_t e = 0; e < g_.element_count(); ++e) m_.bonds_of_[e] = g_.bonds_of(e);
     make_states();
     make_slots();
-    for (std::size_t e = 0; e < g_.element_count(); ++e) emit(e);
+    for (std::size_t e = 0; e < g_.element_count(); ++e) {
+      if (e % 1024 == 0) throw_if_cancelled("equation compilation");
+      emit(e);
+    }
+    throw_if_cancelled("equation ordering");
     order_ops();
+    throw_if_cancelled("equation compilation");
     make_derivatives_and_audit();
     bind();
+    throw_if_cancelled("equation lowering");
     lower();
   }
 

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "graph/cancellation.h"
 #include "graph/eigenvalues.h"
 
 namespace drillbond {
@@ -23,6 +24,7 @@ Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
     Eigen::VectorXd xp = x, fp(n), fm(n);
     const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
     for (std::size_t j = 0; j < n; ++j) {
+      throw_if_cancelled("linearisation");  // one relaxed load per two RHS evaluations
       const double xj = x[j];
       const double h = sqrt_eps * std::max(1.0, std::fabs(xj));
       xp[j] = xj + h;
@@ -39,9 +41,11 @@ Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
     if (!system.is_quadrature_state(i)) lin.state_index.push_back(i);
   const auto r = static_cast<Eigen::Index>(lin.state_index.size());
   lin.A.resize(r, r);
-  for (Eigen::Index a = 0; a < r; ++a)
+  for (Eigen::Index a = 0; a < r; ++a) {
+    throw_if_cancelled("linearisation");  // seconds for thousands of states (strided copy)
     for (Eigen::Index b = 0; b < r; ++b)
       lin.A(a, b) = J(static_cast<Eigen::Index>(lin.state_index[a]), static_cast<Eigen::Index>(lin.state_index[b]));
+  }
   return lin;
 }
 
@@ -72,7 +76,9 @@ std::vector<Mode> modes_from_matrix(const Eigen::MatrixXd& A, double relative_to
   // eigenvalue (free rigid-body mode: Jordan block) is computed as +-O(sqrt(eps*|A|)).
   const double tol_zero = std::max(tol, 10 * std::sqrt(eps * scale));
 
+  throw_if_cancelled("eigen-analysis");
   const Eigen::VectorXcd ev = general_eigenvalues(A, "modes_from_matrix");
+  throw_if_cancelled("eigen-analysis");
 
   std::vector<double> reals;
   for (Eigen::Index i = 0; i < ev.size(); ++i) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "components/component.h"
+#include "graph/cancellation.h"
 #include "xml/field_law.h"
 #include "xml/model_file.h"
 
@@ -230,6 +231,7 @@ class Builder {
     const std::string type = n.attributes.at("type").value;
     if (id.find('.') != std::string::npos) throw ModelError(n.where, "component id '" + id + "' must not contain '.'");
     if (s.components.count(id) || s.component_types.count(id)) throw ModelError(n.where, "duplicate component id '" + id + "'");
+    throw_if_cancelled("model build");
     if (type == "model") return submodel(s, n, stack);
     std::map<std::string, components::RawParameter> raw;
     for (const auto& [name, a] : n.attributes) {

@@ -2,7 +2,14 @@
 // and resources"): every one of these aborted, hung or ran out of memory before its fix.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cstdio>
 #include <filesystem>
@@ -49,6 +56,49 @@ RunResult run_with_shell_prefix(const std::string& prefix, const std::vector<std
   const int status = pclose(p);
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  return r;
+}
+
+struct Interrupted {
+  bool exited = false;  // false: still running 15 s after the signal (killed)
+  int exit_code = -1;
+  double seconds_to_stop = 0;
+  std::string output;
+};
+
+// Starts drillbond ARGS in cwd, sends `sig` after `delay_s`, waits up to 15 s for it to end.
+Interrupted interrupt_after(const std::vector<std::string>& args, const std::string& cwd, double delay_s,
+                            int sig = SIGINT) {
+  const std::string bin = drillbond_binary(), log = cwd + "/interrupt.log";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(cwd.c_str()) != 0) _exit(127);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); }
+    std::vector<char*> argv{const_cast<char*>(bin.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  Interrupted r;
+  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+  kill(pid, sig);
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  pid_t done = 0;
+  while ((done = waitpid(pid, &status, WNOHANG)) == 0 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(15))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  r.seconds_to_stop = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (done == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  } else {
+    r.exited = WIFEXITED(status);
+    r.exit_code = r.exited ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  r.output = read_file(log);
   return r;
 }
 
@@ -159,6 +209,64 @@ INSTANTIATE_TEST_SUITE_P(EveryIntegrator, TinyMaxStep, ::testing::ValuesIn(integ
                              if (c == '-') c = '_';
                            return s;
                          });
+
+// SIGINT / SIGTERM outside the integration loop: exit 130 within the 3 s watchdog grace (plus
+// slack for a loaded machine) in every phase. Before: the signal was only polled by the
+// integrators, and `modes` on this model ran on for about 7 minutes.
+TEST(Cancellation, ModesOfALargeModelStopsWithExit130) {
+  const std::string dir = make_temp_dir("cancel_modes");
+  for (double delay : {0.2, 1.5}) {
+    const Interrupted r = interrupt_after({"modes", kModels + "/large_rod.xml"}, dir, delay);
+    SCOPED_TRACE("signal after " + std::to_string(delay) + " s:\n" + r.output);
+    EXPECT_TRUE(r.exited);
+    EXPECT_EQ(r.exit_code, 130);
+    EXPECT_LT(r.seconds_to_stop, 6.0);
+    EXPECT_NE(r.output.find("drillbond: interrupted"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Cancellation, EquationsOfALargeModelStopsOnSigterm) {
+  const std::string dir = make_temp_dir("cancel_eq");
+  const Interrupted r =
+      interrupt_after({"equations", kModels + "/large_rod.xml", "--set", "N=40000"}, dir, 0.5, SIGTERM);
+  SCOPED_TRACE(r.output);
+  EXPECT_TRUE(r.exited);
+  EXPECT_EQ(r.exit_code, 130);
+  EXPECT_LT(r.seconds_to_stop, 6.0);
+  EXPECT_NE(r.output.find("drillbond: interrupted"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A FIFO whose writer never closes: the read blocks (the C++ library retries it after EINTR), so
+// the watchdog ends the program; a FIFO with no writer at all: open() returns on the signal and the
+// cooperative check answers.
+TEST(Cancellation, MergeFromAFifoThatNeverClosesStops) {
+  const std::string dir = make_temp_dir("cancel_fifo");
+  const std::string fifo = dir + "/shard.csv";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+  {
+    const Interrupted r = interrupt_after({"merge", fifo, "-o", dir + "/merged.csv"}, dir, 0.5);
+    SCOPED_TRACE(r.output);
+    EXPECT_EQ(r.exit_code, 130);
+    EXPECT_LT(r.seconds_to_stop, 6.0);
+    EXPECT_NE(r.output.find("interrupted during merge reading"), std::string::npos);
+  }
+  const int writer = ::open(fifo.c_str(), O_RDWR);  // keeps the FIFO open for writing
+  ASSERT_GE(writer, 0);
+  const std::string rows = "point,x\n0,1\n";
+  ASSERT_EQ(::write(writer, rows.data(), rows.size()), static_cast<ssize_t>(rows.size()));
+  {
+    const Interrupted r = interrupt_after({"merge", fifo, "-o", dir + "/merged.csv"}, dir, 0.5);
+    SCOPED_TRACE(r.output);
+    EXPECT_EQ(r.exit_code, 130);
+    EXPECT_LT(r.seconds_to_stop, 6.0);
+    EXPECT_NE(r.output.find("drillbond: interrupted"), std::string::npos);
+  }
+  ::close(writer);
+  EXPECT_FALSE(fs::exists(dir + "/merged.csv"));
+  fs::remove_all(dir);
+}
 
 // -j far beyond the machine is capped (a note says so) instead of trying to start 20000 threads.
 TEST(SweepThreads, HugeJobCountIsCapped) {
