@@ -26,6 +26,11 @@ struct Scope {
   std::set<std::string> elements;               // local ids of raw elements
 };
 
+// Work limits across the whole include tree (docs/reliability.md, "Limits").
+constexpr std::size_t kMaxIncludedFiles = 1000;
+constexpr std::uintmax_t kMaxIncludedBytes = 64u << 20;
+constexpr std::size_t kMaxElements = 2'000'000;
+
 class Builder {
  public:
   Builder(const BuildOptions& options) : options_(options) {}
@@ -259,6 +264,17 @@ class Builder {
                                          std::string c; for (const auto& x : stack) c += x + " -> "; return c + canon; }() + ")");
     if (stack.size() > 16) throw ModelError(file->where, "models included more than 16 deep");
     if (!fs::exists(path)) throw ModelError(file->where, "component '" + id + "': model file '" + path.string() + "' not found");
+    // Depth alone does not bound the work: a few includes per file over a dozen levels is 3^12
+    // models. Count every included file, its bytes and the elements they add, over the whole tree.
+    std::error_code size_error;
+    const auto bytes = fs::file_size(path, size_error);
+    included_bytes_ += size_error ? 0 : bytes;
+    if (++included_files_ > kMaxIncludedFiles || included_bytes_ > kMaxIncludedBytes)
+      throw ModelError(file->where, "include limit: including '" + file->value + "' makes " +
+                                        std::to_string(included_files_) + " included model files (" +
+                                        std::to_string(included_bytes_) + " bytes) in total; at most " +
+                                        std::to_string(kMaxIncludedFiles) + " files and 64 MiB are read across all " +
+                                        "includes (each include of a file counts; includes multiply level by level)");
     specs_.push_back(std::make_unique<ModelSpec>(parse_file(path.string())));
     Scope sub;
     sub.spec = specs_.back().get();
@@ -269,6 +285,10 @@ class Builder {
     stack.push_back(canon);
     add_model(sub, overrides, false, stack);
     stack.pop_back();
+    if (graph_.element_count() > kMaxElements)
+      throw ModelError(file->where, "include limit: after including '" + file->value + "' the model has " +
+                                        std::to_string(graph_.element_count()) + " bond-graph elements; at most " +
+                                        std::to_string(kMaxElements) + " are built");
     for (const auto& c : sub.spec->root.children)
       if (c.tag == "port") s.subports[id + "." + c.attributes.at("name").value] = sub.prefix + c.attributes.at("element").value;
     s.component_types[id] = "model";
@@ -418,6 +438,8 @@ class Builder {
   std::vector<std::string> probe_names_, probe_units_, notes_;
   std::vector<std::unique_ptr<Component>> owned_;
   std::vector<std::unique_ptr<ModelSpec>> specs_;
+  std::size_t included_files_ = 0;
+  std::uintmax_t included_bytes_ = 0;
 };
 
 }  // namespace

@@ -1,0 +1,4 @@
+<model name="level12">
+  <element id="M" type="I" inertance="1"/>
+  <port name="p" element="M"/>
+</model>

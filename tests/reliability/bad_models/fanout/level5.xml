@@ -1,0 +1,7 @@
+<model name="level5">
+  <element id="M" type="I" inertance="1"/>
+  <port name="p" element="M"/>
+  <component id="a" type="model" file="level6.xml"/>
+  <component id="b" type="model" file="level6.xml"/>
+  <component id="c" type="model" file="level6.xml"/>
+</model>

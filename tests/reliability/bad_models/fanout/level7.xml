@@ -1,0 +1,7 @@
+<model name="level7">
+  <element id="M" type="I" inertance="1"/>
+  <port name="p" element="M"/>
+  <component id="a" type="model" file="level8.xml"/>
+  <component id="b" type="model" file="level8.xml"/>
+  <component id="c" type="model" file="level8.xml"/>
+</model>
