@@ -2,8 +2,10 @@
 #include "app/cli.h"
 
 #include <iostream>
+#include <new>
 
 #include "app/commands.h"
+#include "app/run.h"
 #include "graph/diagnostics.h"
 
 namespace drillbond::app {
@@ -22,6 +24,13 @@ int run_cli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kUsage;
+  } catch (const OutOfMemory& e) {
+    std::cerr << "drillbond: " << e.what() << "\n";
+    return kOutOfMemory;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "drillbond: out of memory (std::bad_alloc); files written so far are kept as .partial. Reduce "
+                 "the model size (segments, elements_per_span, modes) or the output rows (t_end / dt_out)\n";
+    return kOutOfMemory;
   } catch (const Cancelled& e) {
     std::cerr << "drillbond: " << e.what() << "\n";
     return kInterrupted;

@@ -9,8 +9,9 @@
 namespace drillbond::app {
 
 // Exit codes (docs/cli.md): 0 ok, 1 bad model or input, 2 bad command line, 3 run failed
-// numerically (partial results kept), 130 interrupted (partial results kept).
-enum ExitCode { kOk = 0, kModelError = 1, kUsage = 2, kRunFailed = 3, kInterrupted = 130 };
+// numerically (partial results kept), 4 out of memory (partial results kept), 130 interrupted
+// (partial results kept).
+enum ExitCode { kOk = 0, kModelError = 1, kUsage = 2, kRunFailed = 3, kOutOfMemory = 4, kInterrupted = 130 };
 
 std::atomic<bool>& interrupt_flag();  // = cancel_flag() (graph/cancellation.h)
 void install_signal_handlers();

@@ -181,7 +181,13 @@ void add_inspect_commands(CLI::App& app, int& exit_code) {
       auto& m = *b.model;
       Eigen::VectorXd x0(static_cast<Eigen::Index>(m.state_size()));
       m.initial_state(x0.data());
-      const auto lin = linearize(m, 0.0, x0);
+      const auto lin = [&] {
+        try {
+          return linearize(m, 0.0, x0);
+        } catch (const std::length_error& e) {  // too large for a dense analysis: name the file
+          throw ModelError({a->model, 0}, e.what());
+        }
+      }();
       const auto all_modes = modes_from_matrix(lin.A);
       // One row per mechanical mode: a buckled mode's two real roots are one unstable row.
       const auto modes = mechanical_modes(all_modes);

@@ -68,6 +68,22 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
     rep.units.push_back(built.probe_units[k]);
   }
   rep.columns.assign(rep.header.size(), {});
+  {
+    // Every output row is kept in memory (plots, sweep metrics): reserve it all now, so a run that
+    // cannot fit fails at t = 0 with its size named, not hours later as a bare bad_alloc (and no
+    // vector doubles past its final size). Untouched reserved pages cost no physical memory.
+    const double rows = static_cast<double>(output_interval_count(is)) + 1;
+    const double bytes = rows * static_cast<double>(rep.header.size()) * sizeof(double);
+    try {
+      for (auto& c : rep.columns) c.reserve(static_cast<std::size_t>(rows));
+    } catch (const std::bad_alloc&) {
+      throw OutOfMemory("out of memory: the run keeps " + format_double(rows) + " output rows x " +
+                        std::to_string(rep.header.size()) + " columns in memory (" + format_double(bytes / 1e9) +
+                        " GB) and that cannot be allocated; increase dt_out or shorten t_end");
+    } catch (const std::length_error&) {
+      throw OutOfMemory("out of memory: " + format_double(rows) + " output rows cannot be held in memory");
+    }
+  }
   const std::size_t np = model.probe_count();
   std::vector<double> row(np + 1), erow(6);
 

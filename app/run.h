@@ -4,6 +4,7 @@
 #include <atomic>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,12 @@ struct RunReport {
   std::vector<std::string> notes;
   std::map<std::string, double> parameters;
   xml::SimulationSettings simulation;
+};
+
+// A run whose results cannot be held in memory (exit 4, kOutOfMemory).
+class OutOfMemory : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 RunReport run_model(const xml::ModelSpec& spec, const RunOptions& options);

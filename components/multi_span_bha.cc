@@ -10,6 +10,9 @@ namespace drillbond::components {
 
 namespace {
 
+// Largest dense FE problem built (2 DOF per node): 4000 DOF is 128 MB per matrix and seconds of dsygv.
+constexpr double kMaxDenseBeamDof = 4000;
+
 constexpr std::size_t kMaxSections = 4, kMaxStabilizers = 4;
 
 // Symmetric linear C-field: e = K q, stored energy q^T K q / 2.
@@ -160,6 +163,18 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
   if (a.get("include_weight") != 0.0) model.axial_force = [profile](double s) { return profile.effective(s); };
   else if (wob != 0.0) model.axial_force = [wob](double) { return -wob; };
   include_weight_ = a.get("include_weight") != 0.0;
+  {
+    // The FE eigenproblem is dense: refuse before allocating what cannot be solved (a 2000-element
+    // span on three spans is 12002 DOF, 1.2 GB per matrix and hours of dsygv; it ended in bad_alloc).
+    const double elements = static_cast<double>(stabilizers_.size() + 1) * model.elements_per_span;
+    const double dof = 2 * (elements + 1);
+    if (dof > kMaxDenseBeamDof)
+      fail("about " + format_number(elements) + " beam elements (" + format_number(dof) +
+           " degrees of freedom) need dense " + format_number(dof) + " x " + format_number(dof) + " FE matrices of " +
+           format_number(8 * dof * dof / 1e9) + " GB each (about six are held) and ~dof^3 = " +
+           format_number(dof * dof * dof) + " operations; at most " + format_number(kMaxDenseBeamDof) +
+           " degrees of freedom: lower elements_per_span");
+  }
   try {
     beam_ = fe::solve_beam(model, n_modes_);
   } catch (const std::invalid_argument& e) {

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
+#include <string>
 #include <numbers>
 #include <stdexcept>
 
@@ -11,11 +14,37 @@
 
 namespace drillbond {
 
+namespace {
+
+// Refuses a dense analysis that cannot run: J and A are n x n doubles and LAPACK's dgeev copies A
+// (so about 3 * 8 n^2 bytes and ~10 n^3 operations; 4001 states took 7 minutes here). Names the
+// component owning most states: the text before the first '.' of the element id in state_name.
+void check_dense_size(const OdeSystem& system, std::size_t n) {
+  if (n <= kMaxDenseStates) return;
+  std::map<std::string, std::size_t> per_component;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string id = system.state_name(i);
+    if (const auto q = id.find('\''); q != std::string::npos) id = id.substr(q + 1);
+    ++per_component[id.substr(0, id.find_first_of(".'"))];
+  }
+  const auto largest = std::max_element(per_component.begin(), per_component.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+  char size[64];
+  std::snprintf(size, sizeof size, "%.3g GB", 8.0 * static_cast<double>(n) * static_cast<double>(n) / 1e9);
+  throw std::length_error("linear analysis: " + std::to_string(n) + " states need dense " + std::to_string(n) + " x " +
+                          std::to_string(n) + " matrices of " + size + " each (three are held) and ~10 n^3 operations; at most " +
+                          std::to_string(kMaxDenseStates) + " states are analysed. '" + largest->first + "' has " +
+                          std::to_string(largest->second) + " of them: lower its segments, modes or elements_per_span");
+}
+
+}  // namespace
+
 Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
   const std::size_t n = system.state_size();
   if (static_cast<std::size_t>(x.size()) != n)
     throw std::invalid_argument("linearize: state vector has size " + std::to_string(x.size()) + ", system has " +
                                 std::to_string(n) + " states");
+  check_dense_size(system, n);
   // Row-major full Jacobian.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, n);
   Linearization lin;

@@ -17,6 +17,10 @@ struct Linearization {
   bool analytic = false;                 // true if OdeSystem::analytic_jacobian supplied the matrix
 };
 
+// Largest state count linearize() accepts (dense n x n matrices; see docs/integrators.md). Above it,
+// std::length_error names the size and the component holding most states, before allocating.
+inline constexpr std::size_t kMaxDenseStates = 5000;
+
 // df/dx at (t, x): OdeSystem::analytic_jacobian if it returns true, else central differences with
 // h_i = sqrt(eps) * max(1, |x_i|). Quadrature states are removed.
 Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -259,6 +260,8 @@ void drive(RunContext& ctx, Adapter& a) {
     bool ok = false;
     try {
       ok = a.step(ctx.set.t_end);
+    } catch (const std::bad_alloc&) {
+      throw;  // out of memory is reported as such by the caller, not as an integrator failure
     } catch (const std::exception& e) {
       ctx.fail(a.t1(), e.what());
       return;
@@ -334,6 +337,8 @@ void drive(RunContext& ctx, Adapter& a) {
         bool ok_redo = false;
         try {
           ok_redo = a.redo_to(t_hi);
+        } catch (const std::bad_alloc&) {
+          throw;
         } catch (const std::exception& e) {
           ctx.fail(t0, e.what());
           return;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <exception>
 #include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -280,6 +281,8 @@ void run_simbody(RunContext& ctx) {
       }
       if (ctx.stopped()) break;
     }
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory (e.g. in the observer) is not an integrator failure: the caller reports it
   } catch (const std::exception& e) {
     // SimTK exceptions read "SimTK Exception thrown at FILE:LINE:\n  <message>": keep the message.
     std::string what = e.what();

@@ -268,6 +268,23 @@ TEST(Cancellation, MergeFromAFifoThatNeverClosesStops) {
   fs::remove_all(dir);
 }
 
+// Results that cannot be held in memory (1e8 rows x 4 columns = 3.2 GB under a 2 GB address-space
+// limit) are refused at t = 0 with their size and exit 4, before any file is written. Before: the
+// run went on until an allocation failed inside Simbody's step loop, reported as "accuracy failure".
+TEST(Memory, ResultsTooLargeForMemoryExit4AtTheStart) {
+  const std::string dir = make_temp_dir("oom");
+  const RunResult r = run_with_shell_prefix(
+      "ulimit -v 2000000",
+      {"simulate", kExamples + "/rlc.xml", "--t-end", "1e6", "--dt-out", "0.01", "-o", "out", "-q", "--no-plots"}, dir);
+  SCOPED_TRACE(r.output);
+  EXPECT_EQ(crash_marker(r), "");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.output.find("out of memory: the run keeps 100000001 output rows x 4 columns in memory (3.200000032 GB)"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  fs::remove_all(dir);
+}
+
 // -j far beyond the machine is capped (a note says so) instead of trying to start 20000 threads.
 TEST(SweepThreads, HugeJobCountIsCapped) {
   const std::string dir = make_temp_dir("sweepj");

@@ -5,6 +5,7 @@
 // and made odeint take 1e13 steps.
 #include <cmath>
 #include <limits>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,29 @@ TEST_P(StartFailure, TinyMaxStepIsRefusedBeforeAnyStep) {
     }
     EXPECT_EQ(calls, 0);
   }
+}
+
+// Out of memory in the observer (results kept for plots) is not an integrator failure: it reaches
+// the caller as std::bad_alloc from every method (Simbody's catch-all made it "accuracy failure").
+TEST_P(StartFailure, OutOfMemoryInTheObserverPropagates) {
+  class Oscillator : public OdeSystem {
+   public:
+    std::size_t state_size() const override { return 2; }
+    void initial_state(double* x) const override { x[0] = 1, x[1] = 0; }
+    void derivatives(double, const double* x, double* xd) override { xd[0] = x[1], xd[1] = -x[0]; }
+  } sys;
+  IntegratorSettings s;
+  s.method = GetParam();
+  s.t_end = 1;
+  s.dt_out = 0.1;
+  int calls = 0;
+  EXPECT_THROW(integrate(sys, s,
+                         [&](double, const double*) {
+                           if (++calls == 5) throw std::bad_alloc();
+                           return true;
+                         }),
+               std::bad_alloc);
+  EXPECT_EQ(calls, 5);
 }
 
 TEST(MinimumMaxStep, FollowsTheSpanAndTheTimeResolution) {
