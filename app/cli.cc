@@ -2,9 +2,11 @@
 #include "app/cli.h"
 
 #include <iostream>
+#include <new>
 
 #include "app/commands.h"
 #include "app/output.h"
+#include "app/run.h"
 #include "graph/diagnostics.h"
 
 namespace drillbond::app {
@@ -27,6 +29,16 @@ int run_cli(int argc, char** argv) {
     // A usage error like CLI11's own (the message starts with the option at fault), exit 2.
     std::cerr << e.what() << "\nRun with --help for more information.\n";
     return kUsage;
+  } catch (const OutOfMemory& e) {
+    std::cerr << "drillbond: " << e.what() << "\n";
+    return kOutOfMemory;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "drillbond: out of memory (std::bad_alloc); files written so far are kept as .partial. Reduce "
+                 "the model size (segments, elements_per_span, modes) or the output rows (t_end / dt_out)\n";
+    return kOutOfMemory;
+  } catch (const Cancelled& e) {
+    std::cerr << "drillbond: " << e.what() << "\n";
+    return kInterrupted;
   } catch (const ModelError& e) {
     std::cerr << e.what() << "\n";
     return kModelError;

@@ -183,6 +183,25 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   is.localize_events = sim.localize_events;
   is.t_end = sim.t_end;
   is.dt_out = sim.dt_out;
+  // What sim still refuses after the settings' own check (an integrator name: the catalogue lives in
+  // sim/; a max_step below sim's floor) is refused before any output file is created, and blamed on
+  // the option or the attribute that set it.
+  const auto settings_error = [&spec, &sim](const std::invalid_argument& e) {
+    using S = xml::SimulationSetting;
+    const S which = std::string(e.what()).find("max_step") != std::string::npos ? S::MaxStep : S::Integrator;
+    if (sim.from_command_line.count(which))
+      throw xml::CommandLineSettingError(std::string(xml::option_name(which)) + ": " + e.what());
+    const auto it = sim.in_file.find(which);
+    throw ModelError(it != sim.in_file.end()            ? it->second
+                     : sim.simulation_element.known() ? sim.simulation_element
+                                                      : SourceLocation{spec.file, 0},
+                     e.what());
+  };
+  try {
+    validate_settings(is);
+  } catch (const std::invalid_argument& e) {
+    settings_error(e);
+  }
 
   rep.header.push_back("time");
   rep.units.push_back("s");
@@ -191,6 +210,22 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
     rep.units.push_back(built.probe_units[k]);
   }
   rep.columns.assign(rep.header.size(), {});
+  {
+    // Every output row is kept in memory (plots, sweep metrics): reserve it all now, so a run that
+    // cannot fit fails at t = 0 with its size named, not hours later as a bare bad_alloc (and no
+    // vector doubles past its final size). Untouched reserved pages cost no physical memory.
+    const double rows = static_cast<double>(output_interval_count(is)) + 1;
+    const double bytes = rows * static_cast<double>(rep.header.size()) * sizeof(double);
+    try {
+      for (auto& c : rep.columns) c.reserve(static_cast<std::size_t>(rows));
+    } catch (const std::bad_alloc&) {
+      throw OutOfMemory("out of memory: the run keeps " + format_double(rows) + " output rows x " +
+                        std::to_string(rep.header.size()) + " columns in memory (" + format_double(bytes / 1e9) +
+                        " GB) and that cannot be allocated; increase dt_out or shorten t_end");
+    } catch (const std::length_error&) {
+      throw OutOfMemory("out of memory: " + format_double(rows) + " output rows cannot be held in memory");
+    }
+  }
   const std::size_t np = model.probe_count();
 
   // Written columns: time, then every probe or the --probes selection in the order given.
@@ -252,14 +287,7 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   try {
     out = integrate(model, is, observer, opt.interrupt);
   } catch (const std::invalid_argument& e) {
-    // The settings were validated when built; what is left is the integrator name (the catalogue
-    // lives in sim/): blame the option or the attribute that named it.
-    using S = xml::SimulationSetting;
-    if (sim.from_command_line.count(S::Integrator)) throw xml::CommandLineSettingError(std::string("--integrator: ") + e.what());
-    const auto it = sim.in_file.find(S::Integrator);
-    throw ModelError(it != sim.in_file.end() ? it->second : sim.simulation_element.known() ? sim.simulation_element
-                                                                                         : SourceLocation{spec.file, 0},
-                     e.what());
+    settings_error(e);
   }
   progress.finish();
   rep.stats = out.stats;

@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,12 @@ struct RunReport {
   std::vector<std::string> notes;
   std::map<std::string, double> parameters;
   xml::SimulationSettings simulation;
+};
+
+// A run whose results cannot be held in memory (exit 5, kOutOfMemory).
+class OutOfMemory : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Throws ModelError for a bad model or settings (before any file is written) and OutputError when

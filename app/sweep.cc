@@ -16,6 +16,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "app/commands.h"
@@ -31,6 +32,9 @@
 namespace drillbond::app {
 
 namespace {
+
+// Sweep points are CPU-bound: threads beyond a few per core only cost stacks and switching.
+unsigned max_sweep_threads() { return 4 * std::max(1u, std::thread::hardware_concurrency()); }
 
 bool parse_number(const std::string& s, double& v) {
   if (s.empty()) return false;
@@ -355,8 +359,12 @@ int run_sweep(const SweepOptions& o) {
   if (!partial) throw std::runtime_error("cannot write " + partial_path);
   partial << comment << "\n" << join(header) << "\n" << std::flush;
 
-  unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
+  const unsigned threads_asked = o.threads, threads_max = max_sweep_threads();
+  unsigned threads = threads_asked ? std::min(threads_asked, threads_max) : std::thread::hardware_concurrency();
   if (threads == 0) threads = 1;
+  if (threads_asked > threads_max && !o.quiet)
+    std::cerr << "note: -j " << threads_asked << " capped at " << threads_max
+              << " threads (4 per hardware thread; more only add memory and switching)\n";
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(points.size(), 1)));
 
   std::vector<std::optional<SweepPoint>> results(points.size());
@@ -392,7 +400,25 @@ int run_sweep(const SweepOptions& o) {
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+    pool.reserve(threads);
+    std::string thread_error;
+    for (unsigned t = 0; t < threads; ++t) {
+      try {
+        pool.emplace_back(worker);
+      } catch (const std::system_error& e) {
+        // Out of threads or memory for their stacks: go on with the workers that started (they
+        // share one queue), or in this thread if none did. Joining before anything else avoids
+        // std::terminate from a joinable thread.
+        thread_error = e.what();
+        break;
+      }
+    }
+    if (!thread_error.empty()) {
+      std::cerr << "warning: could not start sweep thread " << pool.size() + 1 << " of " << threads << " ("
+                << thread_error << "); continuing with " << std::max<std::size_t>(pool.size(), 1) << "\n";
+      threads = static_cast<unsigned>(std::max<std::size_t>(pool.size(), 1));
+    }
+    if (pool.empty()) worker();
     for (auto& t : pool) t.join();
   }
   progress.finish();
@@ -547,6 +573,7 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
   const std::string total_key = "# drillbond sweep: total_points=";
   for (const auto& f : files) {
     std::ifstream in(f);
+    throw_if_cancelled("merge reading");  // opening a FIFO without a writer returns on a signal
     if (!in) throw std::runtime_error("cannot read " + f);
     std::string line, h;
     bool have_header = false;
@@ -555,6 +582,7 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
       ++line_no;
       // getline stops at the end of the file without a newline only on a cut-off last line.
       const bool unterminated = in.eof();
+      if (line_no % 4096 == 0) throw_if_cancelled("merge reading");
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const std::string where = f + ":" + std::to_string(line_no) + ": ";
       if (unterminated && !line.empty() && line[0] != '#')
@@ -602,6 +630,7 @@ std::size_t merge_sweep_files(const std::vector<std::string>& files, const std::
       if (!inserted)
         throw std::runtime_error("point " + std::to_string(p) + " appears twice: in " + it->second.second + " and in " + f);
     }
+    throw_if_cancelled("merge reading");  // a read cut short by a signal ends the loop like EOF
     if (!have_header) throw std::runtime_error(f + ": empty file (no header)");
   }
   // With the total recorded, every point of 0..P-1 no file has is missing; without it (files

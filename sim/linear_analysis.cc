@@ -2,19 +2,49 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
+#include <string>
 #include <numbers>
 #include <stdexcept>
 
+#include "graph/cancellation.h"
 #include "graph/eigenvalues.h"
 
 namespace drillbond {
+
+namespace {
+
+// Refuses a dense analysis that cannot run: J and A are n x n doubles and LAPACK's dgeev copies A
+// (so about 3 * 8 n^2 bytes and ~10 n^3 operations; 4001 states took 7 minutes here). Names the
+// component owning most states: the text before the first '.' of the element id in state_name.
+void check_dense_size(const OdeSystem& system, std::size_t n) {
+  if (n <= kMaxDenseStates) return;
+  std::map<std::string, std::size_t> per_component;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string id = system.state_name(i);
+    if (const auto q = id.find('\''); q != std::string::npos) id = id.substr(q + 1);
+    ++per_component[id.substr(0, id.find_first_of(".'"))];
+  }
+  const auto largest = std::max_element(per_component.begin(), per_component.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+  char size[64];
+  std::snprintf(size, sizeof size, "%.3g GB", 8.0 * static_cast<double>(n) * static_cast<double>(n) / 1e9);
+  throw std::length_error("linear analysis: " + std::to_string(n) + " states need dense " + std::to_string(n) + " x " +
+                          std::to_string(n) + " matrices of " + size + " each (three are held) and ~10 n^3 operations; at most " +
+                          std::to_string(kMaxDenseStates) + " states are analysed. '" + largest->first + "' has " +
+                          std::to_string(largest->second) + " of them: lower its segments, modes or elements_per_span");
+}
+
+}  // namespace
 
 Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
   const std::size_t n = system.state_size();
   if (static_cast<std::size_t>(x.size()) != n)
     throw std::invalid_argument("linearize: state vector has size " + std::to_string(x.size()) + ", system has " +
                                 std::to_string(n) + " states");
+  check_dense_size(system, n);
   // Row-major full Jacobian.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, n);
   Linearization lin;
@@ -23,6 +53,7 @@ Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
     Eigen::VectorXd xp = x, fp(n), fm(n);
     const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
     for (std::size_t j = 0; j < n; ++j) {
+      throw_if_cancelled("linearisation");  // one relaxed load per two RHS evaluations
       const double xj = x[j];
       const double h = sqrt_eps * std::max(1.0, std::fabs(xj));
       xp[j] = xj + h;
@@ -39,9 +70,11 @@ Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
     if (!system.is_quadrature_state(i)) lin.state_index.push_back(i);
   const auto r = static_cast<Eigen::Index>(lin.state_index.size());
   lin.A.resize(r, r);
-  for (Eigen::Index a = 0; a < r; ++a)
+  for (Eigen::Index a = 0; a < r; ++a) {
+    throw_if_cancelled("linearisation");  // seconds for thousands of states (strided copy)
     for (Eigen::Index b = 0; b < r; ++b)
       lin.A(a, b) = J(static_cast<Eigen::Index>(lin.state_index[a]), static_cast<Eigen::Index>(lin.state_index[b]));
+  }
   return lin;
 }
 
@@ -72,7 +105,9 @@ std::vector<Mode> modes_from_matrix(const Eigen::MatrixXd& A, double relative_to
   // eigenvalue (free rigid-body mode: Jordan block) is computed as +-O(sqrt(eps*|A|)).
   const double tol_zero = std::max(tol, 10 * std::sqrt(eps * scale));
 
+  throw_if_cancelled("eigen-analysis");
   const Eigen::VectorXcd ev = general_eigenvalues(A, "modes_from_matrix");
+  throw_if_cancelled("eigen-analysis");
 
   std::vector<double> reals;
   for (Eigen::Index i = 0; i < ev.size(); ++i) {

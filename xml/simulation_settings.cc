@@ -47,8 +47,8 @@ std::optional<BrokenRule> broken_rule(const SimulationSettings& s) {
                                         setting_value_text(s.max_step) + ")"};
   if (s.max_step > 0 && s.max_step < s.t_end / kMaxStepsPerRun)
     return BrokenRule{{S::MaxStep, S::TEnd}, label(S::MaxStep) + " = " + setting_value_text(s.max_step) +
-                                                 " would take more than 1e9 steps to reach t_end = " +
-                                                 setting_value_text(s.t_end) + "; it must be 0 (no limit) or >= t_end * 1e-9"};
+                                                 " would take more than 1e8 steps to reach t_end = " +
+                                                 setting_value_text(s.t_end) + "; it must be 0 (no limit) or >= t_end * 1e-8"};
   return std::nullopt;
 }
 

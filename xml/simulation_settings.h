@@ -21,9 +21,10 @@ const char* option_name(SimulationSetting s);     // "--t-end", "--dt-out", ... 
 // Limits (docs/xml-reference.md "<simulation>", docs/cli.md "simulate").
 inline constexpr double kMaxOutputRows = 1e8;
 inline constexpr double kMinAccuracy = 1e-14, kMaxAccuracy = 0.5;
-// max_step below t_end / 1e9 means more than 1e9 steps: a hang, and below the resolution of t
+// max_step below t_end / 1e8 means more than 1e8 steps (the output-row limit; sim's own floor,
+// sim/integrator.h minimum_max_step, is the same): a hang, and near the resolution of t
 // the integrators' step control fails (Simbody asserts).
-inline constexpr double kMaxStepsPerRun = 1e9;
+inline constexpr double kMaxStepsPerRun = 1e8;
 
 struct SimulationSettings {
   double t_end = 1.0;

@@ -18,3 +18,5 @@ drillbond_test(reliability_input_tests SOURCES input_validation_test.cc reliabil
 add_dependencies(reliability_input_tests drillbond)
 drillbond_test(docs_commands_tests SOURCES docs_commands_test.cc reliability_util.cc)
 add_dependencies(docs_commands_tests drillbond)
+drillbond_test(reliability_crash_tests SOURCES crash_test.cc reliability_util.cc)
+add_dependencies(reliability_crash_tests drillbond)

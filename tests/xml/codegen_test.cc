@@ -123,9 +123,15 @@ void expect_close(const std::vector<double>& a, const std::vector<double>& b, do
   ASSERT_EQ(a.size(), b.size());
   double scale = 0;
   for (double v : b) scale = std::max(scale, std::fabs(v));
-  for (std::size_t i = 0; i < a.size(); ++i)
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i])) {  // a model whose start is singular (1/t): the same inf or nan
+      EXPECT_EQ(std::fpclassify(a[i]), std::fpclassify(b[i])) << what << " [" << i << "]: " << a[i] << " vs " << b[i];
+      EXPECT_EQ(std::signbit(a[i]), std::signbit(b[i])) << what << " [" << i << "]";
+      continue;
+    }
     EXPECT_LE(std::fabs(a[i] - b[i]), rel * (std::max(std::fabs(a[i]), std::fabs(b[i])) + scale)) << what << " [" << i << "]: "
                                                                                                    << a[i] << " vs " << b[i];
+  }
 }
 
 TEST(Codegen, EveryModelMatchesTheInterpreterAtRandomStatesAndOverAShortRun) {
@@ -136,9 +142,20 @@ TEST(Codegen, EveryModelMatchesTheInterpreterAtRandomStatesAndOverAShortRun) {
   opt.cache_dir = fresh_dir("every");
   std::mt19937_64 rng(16);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t checked = 0;
   for (const auto& m : models) {
     SCOPED_TRACE(m.name);
-    auto interp = build(m), gen = build(m);
+    xml::BuiltModel interp, gen;
+    try {
+      interp = build(m);
+      gen = build(m);
+    } catch (const ModelError& e) {
+      // A reliability model whose <simulation> settings are refused on purpose (tiny_max_step.xml)
+      // has no run to compare; every other model must build.
+      if (std::string(e.what()).find(": error: simulation ") != std::string::npos) continue;
+      throw;
+    }
+    ++checked;
     const auto res = enable_codegen(*gen.model, opt);
     ASSERT_TRUE(res.active) << res.note;
     ASSERT_TRUE(gen.model->uses_generated_rhs());
@@ -169,6 +186,7 @@ TEST(Codegen, EveryModelMatchesTheInterpreterAtRandomStatesAndOverAShortRun) {
     EXPECT_EQ(oa.stats.steps, ob.stats.steps);
     expect_close(yb, ya, 1e-10, "x(t)");
   }
+  EXPECT_GE(checked, models.size() - 1);  // at most the one refused on purpose
 }
 
 // Independent of both programs: the RLC circuit of models/rlc.xml written out by hand,
