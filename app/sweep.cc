@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -96,7 +97,13 @@ double SweepRange::value(std::size_t i) const {
   if (!list.empty()) return list.at(i);
   if (count <= 1) return start;
   const auto c = static_cast<std::size_t>(count);
-  return i == c - 1 ? stop : start + (stop - start) * static_cast<double>(i) / static_cast<double>(c - 1);
+  if (i == c - 1) return stop;
+  const double v = start + (stop - start) * static_cast<double>(i) / static_cast<double>(c - 1);
+  // The double nearest the 15-digit decimal: 0:400.527:3 gives 200.2635, not 200.26350000000002
+  // (the grid's values are decimals; the arithmetic only adds round-off in the last bit).
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", v);
+  return std::strtod(text, nullptr);
 }
 
 std::vector<double> SweepRange::values() const {

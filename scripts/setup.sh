@@ -4,7 +4,7 @@ set -euo pipefail
 PKGS="build-essential cmake pkg-config clang libclang-rt-14-dev libeigen3-dev liblapack-dev ninja-build libsimbody-dev libboost-graph-dev
   libboost-dev libtinyxml2-dev libgtest-dev libgmock-dev libbenchmark-dev libmuparser-dev libcli11-dev libplplot-dev
   plplot-driver-cairo libsundials-dev graphviz ccache nlohmann-json3-dev libhdf5-dev pybind11-dev python3-dev
-  python3-numpy python3-pandas python3-pytest python3-distributed python3-matplotlib"
+  python3-numpy python3-pandas python3-pytest python3-distributed python3-matplotlib python3-h5py"
 missing=""
 for p in $PKGS; do dpkg -s "$p" > /dev/null 2>&1 || missing="$missing $p"; done
 if [ -n "$missing" ]; then

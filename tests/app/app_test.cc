@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 #include <vector>
 
+#include "app/output.h"
 #include "app/sweep.h"
 
 namespace fs = std::filesystem;
@@ -157,6 +158,11 @@ TEST(SweepGrid, RangesAndPoints) {
   drillbond::app::SweepRange r;
   EXPECT_EQ(drillbond::app::parse_range("K=100:400:4", r), "");
   EXPECT_EQ(r.values(), (std::vector<double>{100, 200, 300, 400}));
+  // Grid values are the decimals the range names: 0.3 * 1/3 is 0.09999999999999999 in binary
+  // arithmetic, the grid's second value is the double nearest 0.1 (so sweep.csv prints 0.1).
+  EXPECT_EQ(drillbond::app::parse_range("x=0:0.3:4", r), "");
+  EXPECT_EQ(r.values(), (std::vector<double>{0, 0.1, 0.2, 0.3}));
+  EXPECT_EQ(drillbond::app::format_double(r.values()[1]), "0.1");
   EXPECT_EQ(drillbond::app::parse_range("K=7:9:1", r), "");
   EXPECT_EQ(r.values(), std::vector<double>{7});
   EXPECT_NE(drillbond::app::parse_range("WOB=0:400e3", r), "");
