@@ -146,8 +146,24 @@ std::string error_of(F&& f) {
   }
   return "(no error)";
 }
-// -------------------------------------------------------------------------------------------------
 
+// Eigenvalues with positive imaginary part of a linear model's physical states (its exact Jacobian at
+// rest), sorted by frequency: one per damped mode. Empty when the model is not linear.
+[[maybe_unused]] std::vector<std::complex<double>> oscillatory_eigenvalues(CompiledModel& m) {
+  const std::size_t n = m.physical_state_count(), N = m.state_size();
+  std::vector<double> J(N * N);
+  if (!m.analytic_jacobian(0.0, std::vector<double>(N, 0.0).data(), J.data())) return {};
+  Eigen::MatrixXd A(n, n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) A(r, c) = J[r * N + c];
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  std::vector<std::complex<double>> upper;
+  for (Eigen::Index i = 0; i < ev.size(); ++i)
+    if (ev[i].imag() > 0) upper.push_back(ev[i]);
+  std::sort(upper.begin(), upper.end(), [](auto p, auto q) { return p.imag() < q.imag(); });
+  return upper;
+}
+// -------------------------------------------------------------------------------------------------
 
 }  // namespace lateral_testing
 }  // namespace drillbond

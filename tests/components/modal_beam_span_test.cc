@@ -95,17 +95,7 @@ TEST(ModalBeamSpan, MudDampingDecaysEveryModeAtTheSameRate) {
     params["mud_damping"] = c_d;
     a.add("ModalBeamSpan", "bha", params, {{"contact", 10.4, {}}});
     auto m = a.compile();
-    const std::size_t n = m->physical_state_count(), N = m->state_size();
-    std::vector<double> J(N * N);
-    ASSERT_TRUE(m->analytic_jacobian(0.0, std::vector<double>(N, 0.0).data(), J.data()));
-    Eigen::MatrixXd A(n, n);
-    for (std::size_t r = 0; r < n; ++r)
-      for (std::size_t c = 0; c < n; ++c) A(r, c) = J[r * N + c];
-    const Eigen::VectorXcd ev = A.eigenvalues();
-    std::vector<std::complex<double>> upper;
-    for (Eigen::Index i = 0; i < ev.size(); ++i)
-      if (ev[i].imag() > 0) upper.push_back(ev[i]);
-    std::sort(upper.begin(), upper.end(), [](auto p, auto q) { return p.imag() < q.imag(); });
+    const auto upper = oscillatory_eigenvalues(*m);
     ASSERT_EQ(upper.size(), 4u);
     for (int k = 1; k <= 4; ++k) {
       const double wn = std::pow(k * pi / kL, 2) * std::sqrt(kEI / mu);

@@ -224,17 +224,7 @@ TEST(MultiSpanBha, DampingRatioGivesModalDecay) {
   Assembly a;
   a.add("MultiSpanBha", "bha", p);
   auto m = a.compile();
-  const std::size_t n = m->physical_state_count(), N = m->state_size();
-  std::vector<double> J(N * N);
-  ASSERT_TRUE(m->analytic_jacobian(0.0, std::vector<double>(N, 0.0).data(), J.data()));
-  Eigen::MatrixXd A(n, n);
-  for (std::size_t r = 0; r < n; ++r)
-    for (std::size_t c = 0; c < n; ++c) A(r, c) = J[r * N + c];
-  const Eigen::VectorXcd ev = A.eigenvalues();
-  std::vector<std::complex<double>> upper;
-  for (Eigen::Index i = 0; i < ev.size(); ++i)
-    if (ev[i].imag() > 0) upper.push_back(ev[i]);
-  std::sort(upper.begin(), upper.end(), [](auto x, auto y) { return x.imag() < y.imag(); });
+  const auto upper = oscillatory_eigenvalues(*m);
   ASSERT_EQ(upper.size(), 6u);  // 3 modes x 2 planes
   for (std::size_t k = 0; k < 6; ++k) {
     const double nn = static_cast<double>(k / 2 + 1);
