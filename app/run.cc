@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -156,6 +157,15 @@ class ResultsSink {
 
 }  // namespace
 
+double sample_memory_limit() {
+  if (const char* v = std::getenv("DRILLBOND_SAMPLE_MEMORY_LIMIT")) {
+    char* end = nullptr;
+    const double bytes = std::strtod(v, &end);
+    if (end != v && *end == '\0' && bytes > 0) return bytes;
+  }
+  return kDefaultSampleMemoryLimit;
+}
+
 RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   RunReport rep;
   RunRecord rec;
@@ -210,18 +220,24 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
     rep.units.push_back(built.probe_units[k]);
   }
   rep.columns.assign(rep.header.size(), {});
-  {
-    // Every output row is kept in memory (plots, sweep metrics): reserve it all now, so a run that
-    // cannot fit fails at t = 0 with its size named, not hours later as a bare bad_alloc (and no
-    // vector doubles past its final size). Untouched reserved pages cost no physical memory.
+  if (opt.keep_samples) {
+    // The rows kept in memory (plots, metrics) are bounded and reserved now, so a run that cannot
+    // fit fails at t = 0 with its size named, not hours later as a bare bad_alloc (and no vector
+    // doubles past its final size). Untouched reserved pages cost no physical memory.
     const double rows = static_cast<double>(output_interval_count(is)) + 1;
     const double bytes = rows * static_cast<double>(rep.header.size()) * sizeof(double);
+    const std::string size = format_double(rows) + " output rows x " + std::to_string(rep.header.size()) +
+                             " columns in memory (" + format_double(bytes / 1e9) + " GB)";
+    if (bytes > sample_memory_limit())
+      throw OutOfMemory("out of memory: the run would keep " + size + " for its plots and metrics, more than the " +
+                        format_double(sample_memory_limit() / 1e9) +
+                        " GB limit (DRILLBOND_SAMPLE_MEMORY_LIMIT); run with --no-plots and no <metric>s to stream "
+                        "the results to disk only, or increase dt_out");
     try {
       for (auto& c : rep.columns) c.reserve(static_cast<std::size_t>(rows));
     } catch (const std::bad_alloc&) {
-      throw OutOfMemory("out of memory: the run keeps " + format_double(rows) + " output rows x " +
-                        std::to_string(rep.header.size()) + " columns in memory (" + format_double(bytes / 1e9) +
-                        " GB) and that cannot be allocated; increase dt_out or shorten t_end");
+      throw OutOfMemory("out of memory: the run keeps " + size +
+                        " and that cannot be allocated; increase dt_out or shorten t_end");
     } catch (const std::length_error&) {
       throw OutOfMemory("out of memory: " + format_double(rows) + " output rows cannot be held in memory");
     }
@@ -270,7 +286,8 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   const auto observer = [&](double t, const double* x) {
     row[0] = t;
     model.sample_outputs(t, x, row.data() + 1);
-    for (std::size_t k = 0; k <= np; ++k) rep.columns[k].push_back(row[k]);
+    if (opt.keep_samples)
+      for (std::size_t k = 0; k <= np; ++k) rep.columns[k].push_back(row[k]);
     const auto a = model.energy_audit(t, x);
     scale = std::max({scale, std::fabs(a.stored), std::fabs(a.supplied), std::fabs(a.dissipated)});
     const double rel = scale > 0 ? std::fabs(a.residual) / scale : 0.0;

@@ -22,6 +22,9 @@ struct RunOptions {
   std::map<std::string, double> overrides;
   xml::SimulationOverrides simulation;  // command-line settings, validated with the file's
   std::string out_dir;      // empty: keep results in memory only
+  // Hold every output row in memory (RunReport::columns: plots, metrics, the Python result). Off,
+  // the rows are only streamed to the results files and memory stays bounded whatever t_end is.
+  bool keep_samples = true;
   bool quiet = false;
   const std::atomic<bool>* interrupt = nullptr;
   std::string label = "simulate";
@@ -59,6 +62,12 @@ struct RunReport {
   std::map<std::string, double> parameters;
   xml::SimulationSettings simulation;
 };
+
+// Largest size of the output rows a run holds in memory (keep_samples), unless the environment
+// variable DRILLBOND_SAMPLE_MEMORY_LIMIT gives another number of bytes: a larger run is refused at
+// t = 0 (exit 5) with advice, instead of taking the machine's memory.
+inline constexpr double kDefaultSampleMemoryLimit = 2e9;
+double sample_memory_limit();
 
 // A run whose results cannot be held in memory (exit 5, kOutOfMemory).
 class OutOfMemory : public std::runtime_error {

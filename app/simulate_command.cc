@@ -109,6 +109,8 @@ int simulate(const SimulateArgs& a) {
   base.probes = a.probes;
   base.units_in_header = a.units_header;
   base.quiet = a.quiet;
+  // Only plots and metrics read the samples back: without them the rows are streamed to disk only.
+  base.keep_samples = !a.no_plots || !spec.metrics.empty();
   base.interrupt = &interrupt_flag();
   const std::string root = a.out_dir.empty() ? "results/" + spec.name : a.out_dir;
   // Every plot reference is resolved before a run starts (exit 1, nothing written), so a bad

@@ -269,22 +269,50 @@ TEST(Cancellation, MergeFromAFifoThatNeverClosesStops) {
   fs::remove_all(dir);
 }
 
-// Results that cannot be held in memory (1e8 rows x 4 columns = 3.2 GB under a 2 GB address-space
-// limit) are refused at t = 0 with their size and exit 5, before any file is written. Before: the
-// run went on until an allocation failed inside Simbody's step loop, reported as "accuracy failure".
+// Results that cannot be held in memory are refused at t = 0 with their size and exit 5, before any
+// file is written. Before: the run went on until an allocation failed inside Simbody's step loop,
+// reported as "accuracy failure". Two limits: the sample budget (1e8 rows x 4 columns = 3.2 GB >
+// the 2 GB default), and a failed reservation (budget raised, 2 GB address-space limit).
 TEST(Memory, ResultsTooLargeForMemoryExit5AtTheStart) {
   const std::string dir = make_temp_dir("oom");
-  const RunResult r = run_with_shell_prefix(
-      "ulimit -v 2000000",
-      {"simulate", kExamples + "/rlc.xml", "--t-end", "1e6", "--dt-out", "0.01", "-o", "out", "-q", "--no-plots"}, dir);
-  SCOPED_TRACE(r.output);
-  EXPECT_EQ(crash_marker(r), "");
-  EXPECT_EQ(r.exit_code, 5);
-  EXPECT_NE(r.output.find("out of memory: the run keeps 100000001 output rows x 4 columns in memory (3.200000032 GB)"),
-            std::string::npos);
-  // The folder exists (it holds the run's lock), but no results file was started.
-  EXPECT_FALSE(fs::exists(dir + "/out/results.csv.partial"));
-  EXPECT_FALSE(fs::exists(dir + "/out/results.csv"));
+  const std::vector<std::string> args{"simulate", kExamples + "/rlc.xml", "--t-end", "1e6", "--dt-out", "0.01",
+                                      "-o", "out", "-q"};
+  const RunResult budget = run_with_shell_prefix("true", args, dir);
+  const RunResult reserve =
+      run_with_shell_prefix("ulimit -v 2000000 && export DRILLBOND_SAMPLE_MEMORY_LIMIT=1e10", args, dir);
+  for (const RunResult* r : {&budget, &reserve}) {
+    SCOPED_TRACE(r->output);
+    EXPECT_EQ(crash_marker(*r), "");
+    EXPECT_EQ(r->exit_code, 5);
+    EXPECT_NE(r->output.find("100000001 output rows x 4 columns in memory (3.200000032 GB)"), std::string::npos);
+    // The folder exists (it holds the run's lock), but no results file was started.
+    EXPECT_FALSE(fs::exists(dir + "/out/results.csv.partial"));
+    EXPECT_FALSE(fs::exists(dir + "/out/results.csv"));
+  }
+  EXPECT_NE(budget.output.find("more than the 2 GB limit"), std::string::npos) << budget.output;
+  EXPECT_NE(reserve.output.find("cannot be allocated"), std::string::npos) << reserve.output;
+  fs::remove_all(dir);
+}
+
+// Without plots and metrics nothing reads the samples back, so they are not kept: a run whose rows
+// exceed the sample budget (10001 rows x 4 columns = 320 kB > 100 kB) streams to disk and completes;
+// the same run with its plots is refused.
+TEST(Memory, RunWithoutPlotsStreamsPastTheSampleBudget) {
+  const std::string dir = make_temp_dir("stream");
+  const std::string prefix = "export DRILLBOND_SAMPLE_MEMORY_LIMIT=1e5";
+  const std::vector<std::string> base{"simulate", kExamples + "/rlc.xml", "--t-end", "100", "--dt-out", "0.01", "-q"};
+  auto with = [&](std::vector<std::string> extra) {
+    auto a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const RunResult streamed = run_with_shell_prefix(prefix, with({"-o", "streamed", "--no-plots"}), dir);
+  EXPECT_EQ(streamed.exit_code, 0) << streamed.output;
+  EXPECT_EQ(line_count(read_file(dir + "/streamed/results.csv")), 10002u);  // header + t = 0, 0.01, ..., 100
+  const RunResult plotted = run_with_shell_prefix(prefix, with({"-o", "plotted"}), dir);
+  EXPECT_EQ(plotted.exit_code, 5) << plotted.output;
+  EXPECT_NE(plotted.output.find("10001 output rows x 4 columns in memory (0.000320032 GB)"), std::string::npos)
+      << plotted.output;
   fs::remove_all(dir);
 }
 
