@@ -110,8 +110,8 @@ Eigen::VectorXcd coupled_omega_squared(const BeamModes& beam, double torque);
 // sign(Re w^2) sqrt(|Re w^2|) / 2 pi of the above [Hz].
 std::vector<double> coupled_frequencies_hz(const BeamModes& beam, double torque);
 
-// Axial force in a vertical BHA, s up from the bit, tension positive (formulas.md, "Drillstring
-// quantities"; Lubinski 1950; Sparks 1984 "The effective tension"):
+// Axial force in a vertical BHA, s up from the bit, tension positive (Lubinski 1950;
+// Sparks 1984 "The effective tension"):
 //   effective force N_eff(s) = -WOB + int_0^s w_b ds',  w_b = (rho_steel - rho_mud) g A(s)
 //   true force      N_true(s) = N_eff(s) - p(s) A(s),   p(s) = rho_mud g (bit_depth - s)
 // Bending stability and lateral frequencies are governed by N_eff: the hydrostatic pressure on the

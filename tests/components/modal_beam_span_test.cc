@@ -1,4 +1,4 @@
-// ModalBeamSpan against closed forms (shared/reference/formulas.md; Blevins, "Formulas for Natural
+// ModalBeamSpan against closed forms (Blevins, "Formulas for Natural
 // Frequency and Mode Shape", table 8-1 case "pinned-pinned"; Timoshenko & Gere, "Theory of Elastic
 // Stability", sec. 1.8 for the beam-column). Time histories use a fixed-step RK4 (local, below),
 // independent of sim/.

@@ -1,4 +1,4 @@
-// RotatingUnbalance: force m_e e Omega^2 (cos, sin) at the two ports (formulas.md, "Rotating unbalance").
+// RotatingUnbalance: force m_e e Omega^2 (cos, sin) at the two ports (the rotating-unbalance force).
 #include <gtest/gtest.h>
 
 #include <cmath>

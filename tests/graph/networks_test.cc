@@ -1,4 +1,4 @@
-// Whole networks against closed forms (shared/reference formulas), integrated with an independent
+// Whole networks against closed forms (circuit theory), integrated with an independent
 // fixed-step RK4 (error O(h^4); the step counts below give errors far under the tolerances).
 #include <gtest/gtest.h>
 
