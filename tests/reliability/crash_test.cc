@@ -26,6 +26,20 @@ using namespace drillbond::reliability;
 
 namespace {
 
+// AddressSanitizer reserves terabytes of address space at start, so a program under `ulimit -v`
+// cannot start at all: the tests that set that limit run only in builds without it.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 const std::string kModels = DRILLBOND_SOURCE_DIR "/tests/reliability/models";
 const std::string kExamples = DRILLBOND_SOURCE_DIR "/models";
 
@@ -278,9 +292,13 @@ TEST(Memory, ResultsTooLargeForMemoryExit5AtTheStart) {
   const std::vector<std::string> args{"simulate", kExamples + "/rlc.xml", "--t-end", "1e6", "--dt-out", "0.01",
                                       "-o", "out", "-q"};
   const RunResult budget = run_with_shell_prefix("true", args, dir);
-  const RunResult reserve =
-      run_with_shell_prefix("ulimit -v 2000000 && export DRILLBOND_SAMPLE_MEMORY_LIMIT=1e10", args, dir);
-  for (const RunResult* r : {&budget, &reserve}) {
+  std::vector<const RunResult*> runs{&budget};
+  RunResult reserve;
+  if (!kAddressSanitizer) {
+    reserve = run_with_shell_prefix("ulimit -v 2000000 && export DRILLBOND_SAMPLE_MEMORY_LIMIT=1e10", args, dir);
+    runs.push_back(&reserve);
+  }
+  for (const RunResult* r : runs) {
     SCOPED_TRACE(r->output);
     EXPECT_EQ(crash_marker(*r), "");
     EXPECT_EQ(r->exit_code, 5);
@@ -290,7 +308,7 @@ TEST(Memory, ResultsTooLargeForMemoryExit5AtTheStart) {
     EXPECT_FALSE(fs::exists(dir + "/out/results.csv"));
   }
   EXPECT_NE(budget.output.find("more than the 2 GB limit"), std::string::npos) << budget.output;
-  EXPECT_NE(reserve.output.find("cannot be allocated"), std::string::npos) << reserve.output;
+  if (!kAddressSanitizer) EXPECT_NE(reserve.output.find("cannot be allocated"), std::string::npos) << reserve.output;
   fs::remove_all(dir);
 }
 
@@ -334,6 +352,7 @@ TEST(SweepThreads, HugeJobCountIsCapped) {
 // two threads fit) is not std::terminate: the sweep goes on with the threads it has and every
 // point is computed. Before the fix: "terminate called without an active exception", exit 134.
 TEST(SweepThreads, FailedThreadCreationContinuesWithFewerThreads) {
+  if (kAddressSanitizer) GTEST_SKIP() << "ulimit -v: AddressSanitizer cannot start under an address-space limit";
   const std::string dir = make_temp_dir("sweepfail");
   const RunResult r = run_with_shell_prefix(
       "ulimit -s 1000000 && ulimit -v 3000000",
