@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using namespace drillbond::plot;
 
@@ -30,7 +32,9 @@ class PlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("drillbond_plot_") + info->name());
+    // The pid keeps concurrent runs of this suite (parallel builds, CI beside a local run) apart.
+    dir_ =
+        fs::temp_directory_path() / (std::string("drillbond_plot_") + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

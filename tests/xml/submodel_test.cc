@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "xml/model_file.h"
 
 namespace drillbond::xml {
@@ -14,9 +16,8 @@ namespace fs = std::filesystem;
 class Submodel : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("drillbond_submodel_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("drillbond_submodel_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     // An R-C branch on a 1-junction, exposed through port "in"; R and C are its parameters.
     write("branch.xml", R"(<model name="branch">
