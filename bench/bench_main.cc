@@ -17,6 +17,7 @@
 #include <memory>
 #include <thread>
 
+#include <time.h>
 #include <unistd.h>
 
 #include <boost/numeric/odeint.hpp>
@@ -514,6 +515,195 @@ BENCHMARK(BM_Run_OdeintOnCodegen)
     ->Name("Run/dopri5/odeint_on_codegen/no_events")
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+
+// ---- 3b. whole runs over an ensemble of initial amplitudes --------------------------------------
+// One 100 s contact run is one chaotic trajectory: ~15 impacts per second make the step count depend on
+// the round-off of f (odeint's own driver takes 141,204 steps on the hand-written f and 153,816 on the
+// generated f, which equals it to 1e-12 but sums in another order). A single run therefore compares two
+// different trajectories. Here every member of an ensemble of initial amplitudes (2.9 c .. 3.1 c) is
+// run by each contender, and whole-run CPU times and step counts are compared as ensemble means:
+// the same trajectory statistics for every contender. Each run is an honest whole run (the model build
+// and the codegen load are outside the timed region, the run's set-up and every output are inside);
+// the contenders run interleaved member by member so that load drift hits them alike.
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+std::size_t ensemble_size() { return g_smoke ? 2 : 32; }
+bn::SpanSpec ensemble_member(std::size_t k, std::size_t size) {
+  bn::SpanSpec s = contact_a();
+  s.eta0 = s.clearance * (2.9 + 0.2 * static_cast<double>(k) / static_cast<double>(std::max<std::size_t>(1, size - 1)));
+  return s;
+}
+
+struct HandOdeintRun {
+  long steps = 0, rhs = 0;
+  std::vector<double> w;  // w at every output time
+};
+// odeint's dense-output dopri5 through integrate_times with the inlined hand-written f (as Run/dopri5/hand_odeint).
+HandOdeintRun hand_odeint_run(const bn::ModalContactParams& p, double t_end) {
+  namespace odeint = boost::numeric::odeint;
+  using Vec = std::vector<double>;
+  const std::size_t n_out = static_cast<std::size_t>(std::llround(t_end / kDtOut)) + 1;
+  std::vector<double> times(n_out);
+  for (std::size_t k = 0; k < n_out; ++k) times[k] = static_cast<double>(k) * kDtOut;
+  times.back() = t_end;
+  HandOdeintRun r;
+  r.w.assign(n_out, 0.0);
+  bn::ModalContactRhs f(p);
+  auto sys = [&f, &r](const Vec& x, Vec& dx, double) {
+    ++r.rhs;
+    f(x.data(), dx.data());
+  };
+  Vec x = p.x0;
+  std::size_t k = 0;
+  const std::size_t iw = 2 * p.modes;
+  auto obs = [&](const Vec& xs, double) { r.w[k++] = xs[iw]; };
+  auto stepper = odeint::make_dense_output(kAccuracy, kAccuracy, odeint::runge_kutta_dopri5<Vec>());
+  r.steps = static_cast<long>(odeint::integrate_times(stepper, sys, x, times.begin(), times.end(), 1e-4, obs));
+  return r;
+}
+
+// sim/'s driver (db::integrate, dopri5, no event localisation) with w recorded at every output.
+db::RunOutcome driver_run(db::OdeSystem& sys, double t_end, double initial_step, std::size_t iw,
+                          std::vector<double>& w) {
+  db::IntegratorSettings s;
+  s.method = "dopri5";
+  s.accuracy = kAccuracy;
+  s.t_end = t_end;
+  s.dt_out = kDtOut;
+  s.localize_events = false;
+  s.initial_step = initial_step;
+  const std::size_t n_out = static_cast<std::size_t>(db::output_interval_count(s)) + 1;
+  w.assign(n_out, 0.0);
+  std::size_t k = 0;
+  double* b = w.data();
+  const db::Observer obs = [&k, b, iw, n_out](double, const double* x) {
+    if (k < n_out) b[k++] = x[iw];
+    return true;
+  };
+  return db::integrate(sys, s, obs);
+}
+
+struct EnsembleTally {
+  double cpu = 0, cpu_sq = 0, steps = 0, steps_sq = 0;
+  void add(double seconds, long n) {
+    cpu += seconds;
+    cpu_sq += seconds * seconds;
+    steps += static_cast<double>(n);
+    steps_sq += static_cast<double>(n) * static_cast<double>(n);
+  }
+  // Mean and standard error of the mean step count over `size` members.
+  double mean_steps(std::size_t size) const { return steps / static_cast<double>(size); }
+  double steps_sem(std::size_t size) const { return sem(steps, steps_sq, size); }
+  double cpu_sem(std::size_t size) const { return sem(cpu, cpu_sq, size); }
+  static double sem(double sum, double sum_sq, std::size_t size) {
+    const double N = static_cast<double>(size), mean = sum / N;
+    if (size < 2) return 0;
+    return std::sqrt(std::max(0.0, (sum_sq / N - mean * mean) * N / (N - 1)) / N);
+  }
+};
+
+// Contenders: hand = odeint's driver on the inlined hand-written f (initial step 1e-4); driver_on_hand =
+// sim/'s driver on the same f and initial step (must take exactly the hand run's steps); codegen and
+// framework = what `drillbond simulate` runs (generated / interpreted f, the driver's own initial step).
+void BM_Ensemble(benchmark::State& state) {
+  const std::size_t size = ensemble_size();
+  EnsembleTally hand, driver_hand, codegen, framework;
+  std::vector<double> w;
+  for (auto _ : state) {
+    hand = driver_hand = codegen = framework = {};
+    for (std::size_t k = 0; k < size; ++k) {
+      const bn::SpanSpec spec = ensemble_member(k, size);
+      auto gen = bn::load_span(spec);
+      if (!use_codegen(state, *gen.model)) return;
+      auto interp = bn::load_span(spec);
+      HandSpanSystem hs(gen.params);
+      const std::size_t iw = gen.perm[2 * spec.modes];
+
+      double t0 = thread_cpu_seconds();
+      const HandOdeintRun h = hand_odeint_run(gen.params, run_t_end());
+      hand.add(thread_cpu_seconds() - t0, h.steps);
+
+      t0 = thread_cpu_seconds();
+      const auto dh = driver_run(hs, run_t_end(), 1e-4, 2 * spec.modes, w);
+      driver_hand.add(thread_cpu_seconds() - t0, dh.stats.steps);
+      if (dh.stats.steps != h.steps || w.back() != h.w.back())
+        return fail(state,
+                    "sim/'s driver on the hand-written f left odeint's steps (member " + std::to_string(k) + ")");
+
+      t0 = thread_cpu_seconds();
+      const auto cg = driver_run(*gen.model, run_t_end(), 0, iw, w);
+      codegen.add(thread_cpu_seconds() - t0, cg.stats.steps);
+
+      t0 = thread_cpu_seconds();
+      const auto fw = driver_run(*interp.model, run_t_end(), 0, iw, w);
+      framework.add(thread_cpu_seconds() - t0, fw.stats.steps);
+      for (const auto* o : {&dh, &cg, &fw})
+        if (o->reason != db::StopReason::Completed) return fail(state, o->message);
+    }
+  }
+  const double N = static_cast<double>(size);
+  state.counters["members"] = N;
+  state.counters["hand_ms"] = 1e3 * hand.cpu / N;
+  state.counters["hand_ms_sem"] = 1e3 * hand.cpu_sem(size);
+  state.counters["codegen_ms_sem"] = 1e3 * codegen.cpu_sem(size);
+  state.counters["driver_on_hand_ms"] = 1e3 * driver_hand.cpu / N;
+  state.counters["codegen_ms"] = 1e3 * codegen.cpu / N;
+  state.counters["framework_ms"] = 1e3 * framework.cpu / N;
+  state.counters["codegen_over_hand"] = codegen.cpu / hand.cpu;
+  state.counters["framework_over_hand"] = framework.cpu / hand.cpu;
+  state.counters["driver_on_hand_over_hand"] = driver_hand.cpu / hand.cpu;
+  state.counters["hand_steps"] = hand.mean_steps(size);
+  state.counters["hand_steps_sem"] = hand.steps_sem(size);
+  state.counters["codegen_steps"] = codegen.mean_steps(size);
+  state.counters["codegen_steps_sem"] = codegen.steps_sem(size);
+  state.counters["framework_steps"] = framework.mean_steps(size);
+  state.counters["framework_steps_sem"] = framework.steps_sem(size);
+  state.counters["codegen_us_per_step_over_hand"] = (codegen.cpu / codegen.steps) / (hand.cpu / hand.steps);
+}
+BENCHMARK(BM_Ensemble)->Name("Ensemble/dopri5/contact5")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// Where the trajectories of the hand-written and the generated f part: sim/'s driver on the generated f
+// with the hand run's initial step (1e-4) against odeint on the hand-written f, same initial state.
+// t_split is the first output time where w differs by more than 1e-3 of the clearance; the step counts
+// up to half of it (steps_*_before) agree if the step control is the same and only round-off differs.
+void BM_Divergence(benchmark::State& state) {
+  auto gen = bn::load_span(contact_a());
+  if (!use_codegen(state, *gen.model)) return;
+  const std::size_t iw = gen.perm[2 * 5];
+  const double tol = 1e-3 * contact_a().clearance;
+  double t_split = run_t_end(), max_diff_before = 0;
+  long hand_before = 0, gen_before = 0, first_diff_k = -1;
+  std::vector<double> w;
+  for (auto _ : state) {
+    const HandOdeintRun h = hand_odeint_run(gen.params, run_t_end());
+    driver_run(*gen.model, run_t_end(), 1e-4, iw, w);
+    for (std::size_t k = 0; k < w.size() && k < h.w.size(); ++k) {
+      if (first_diff_k < 0 && w[k] != h.w[k]) first_diff_k = static_cast<long>(k);
+      if (std::fabs(w[k] - h.w[k]) > tol) {
+        t_split = static_cast<double>(k) * kDtOut;
+        break;
+      }
+    }
+    const double t_before = std::max(kDtOut, std::floor(0.5 * t_split / kDtOut) * kDtOut);
+    const HandOdeintRun hb = hand_odeint_run(gen.params, t_before);
+    const auto gb = driver_run(*gen.model, t_before, 1e-4, iw, w);
+    hand_before = hb.steps;
+    gen_before = gb.stats.steps;
+    for (std::size_t k = 0; k < w.size() && k < hb.w.size(); ++k)
+      max_diff_before = std::max(max_diff_before, std::fabs(w[k] - hb.w[k]));
+  }
+  state.counters["t_first_difference"] = first_diff_k < 0 ? -1.0 : static_cast<double>(first_diff_k) * kDtOut;
+  state.counters["t_split"] = t_split;
+  state.counters["steps_hand_before"] = static_cast<double>(hand_before);
+  state.counters["steps_codegen_before"] = static_cast<double>(gen_before);
+  state.counters["max_w_diff_before"] = max_diff_before;
+}
+BENCHMARK(BM_Divergence)->Name("Divergence/dopri5/contact5")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // ---- 5. integrator catalog ---------------------------------------------------------------------
 
