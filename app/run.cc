@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "app/h5_output.h"
 #include "app/output.h"
@@ -169,7 +170,10 @@ double sample_memory_limit() {
 }
 
 RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
+  if (!opt.energy_audit && !opt.out_dir.empty())
+    throw std::invalid_argument("run_model: energy_audit off is for runs in memory (energy.csv needs the audit)");
   RunReport rep;
+  if (!opt.energy_audit) rep.max_relative_residual = rep.final_residual = std::nan("");
   RunRecord rec;
   rec.started_utc = utc_timestamp(std::chrono::system_clock::now());
   rep.case_name = opt.case_name;
@@ -303,6 +307,10 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
     model.sample_outputs(t, x, row.data() + 1);
     if (opt.keep_samples)
       for (std::size_t k = 0; k <= np; ++k) rep.columns[k].push_back(row[k]);
+    if (!opt.energy_audit) {  // no sink either (checked above)
+      progress.update(t);
+      return true;
+    }
     auto a = model.energy_audit(t, x);
     a.residual -= audit_offset;
     scale = std::max({scale, std::fabs(a.stored), std::fabs(a.supplied), std::fabs(a.dissipated)});

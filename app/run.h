@@ -31,6 +31,11 @@ struct RunOptions {
   std::string case_name;            // recorded in run.json
   std::vector<std::string> probes;  // columns written to the results file (empty: every probe)
   bool units_in_header = false;     // CSV header cells "name [unit]"
+  // The energy audit at every output sample (RunReport's residuals and warning, energy.csv). Off, it
+  // is skipped and the residuals are NaN; the model keeps the audit's two quadrature states, so the
+  // steps and results are the same bit for bit. Only for runs that read none of it and write no
+  // files (sweeps: their metrics read probe columns only); with out_dir set, run_model refuses it.
+  bool energy_audit = true;
   // Shared by the runs of a sweep: compiles of the same structure reuse its causal assignment.
   std::shared_ptr<CompileCache> compile_cache;
   // Called after the model is built and before any file is created (validate plots: a throw
@@ -57,7 +62,7 @@ struct RunReport {
   std::vector<std::string> header;           // "time", then probe names
   std::vector<std::string> units;            // per column
   std::vector<std::vector<double>> columns;  // column-major results, same order as header
-  double max_relative_residual = 0;          // energy audit, over all output times
+  double max_relative_residual = 0;          // energy audit, over all output times (NaN: audit off)
   double final_residual = 0;
   std::string energy_warning;  // set when max_relative_residual > kEnergyAuditWarning
   std::vector<std::string> notes;

@@ -337,6 +337,7 @@ std::optional<SweepPoint> SweepPlan::compute(std::size_t index, const std::atomi
     RunOptions ro;
     ro.overrides = ov;
     ro.quiet = true;
+    ro.energy_audit = false;  // no metric reads it (they read probe columns) and the sweep writes no energy.csv
     ro.interrupt = interrupt;
     ro.simulation.codegen = p.o.codegen;
     ro.label = "point " + std::to_string(index);

@@ -301,13 +301,12 @@ void CompiledProgram::calc_outputs(RunData& run, double t, const double* x, doub
 double CompiledProgram::calc_stored_energy(const RunData& run, double t, const double* x) const {
   double total = 0.0;
   const LawContext ctx{t, x, run.history.get()};
-  std::vector<double> in;
   for (std::size_t i = 0; i < n_states_;) {
     const auto& el = topology_.element(states_[i].element);
     std::size_t n = 1;
     while (i + n < n_states_ && states_[i + n].element == states_[i].element) ++n;
-    in.assign(x + i, x + i + n);
-    total += run.law_for(el.law.get())->stored_energy(in.data(), ctx);
+    // An element's states are consecutive in x: its law reads them in place (no copy, no allocation).
+    total += run.law_for(el.law.get())->stored_energy(x + i, ctx);
     i += n;
   }
   return total;

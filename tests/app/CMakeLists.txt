@@ -3,3 +3,4 @@ drillbond_test(app_tests SOURCES app_test.cc mechanical_modes_test.cc mode_class
 add_dependencies(app_tests drillbond)
 drillbond_test(sweep_reuse_tests SOURCES sweep_reuse_test.cc LIBS drillbond_app)
 add_dependencies(sweep_reuse_tests drillbond)
+drillbond_test(energy_audit_skip_tests SOURCES energy_audit_skip_test.cc LIBS drillbond_app)
