@@ -62,15 +62,37 @@ int main(int argc, char** argv) {
   const auto spec = db::xml::parse_file(model);
   const std::string t_run_text = std::to_string(t_run);
 
-  // 1. Build + compile one case (parse done once, as a sweep does), without and with the cache, and
-  // 2. one whole case (build, compile, integrate, metrics in memory). Best of three rounds of each:
-  // on a loaded machine the minimum is the least disturbed measurement.
-  double build_cold = 1e300, build_cached = 1e300, case_cpu = 1e300, integration = 0;
-  for (int round = 0; round < 3; ++round) {
+  // The sweep's own plan (as the sweep below builds it), for its point computation without the files.
+  db::app::SweepOptions plan_options;
+  plan_options.model = model;
+  plan_options.analysis = "simulate";
+  db::app::SweepRange plan_range;
+  plan_range.name = "WOB";
+  plan_range.start = 100e3;
+  plan_range.stop = 200e3;
+  // Every probe case below gets a WOB value of its own: a sweep's points are all different values, and
+  // a repeated value would find its parameter expressions in the thread's memo (graph/law.h).
+  constexpr int kRounds = 3, kProbes = 4;
+  const int slots = kRounds * kProbes * probe_cases;
+  auto slot = [probe_cases](int round, int probe, int k) { return (round * kProbes + probe) * probe_cases + k; };
+  plan_range.count = slots;
+  plan_options.ranges = {plan_range};
+  plan_options.sets = {"t_run=" + t_run_text};
+  plan_options.quiet = true;
+  const db::app::SweepPlan plan(plan_options);
+
+  // 1. Build + compile one case (parse done once, as a sweep does), without and with the cache,
+  // 2. one whole case as `simulate` runs it (build, compile, integrate with the energy audit, samples
+  // in memory), 3. one sweep point (SweepPlan::compute: the same run without the audit, its metrics
+  // and CSV cells). Best of three rounds of each: on a loaded machine the minimum is the least
+  // disturbed measurement; the rounds interleave the probes so that load drift hits them alike.
+  double build_cold = 1e300, build_cached = 1e300, case_cpu = 1e300, integration = 0, point_cpu = 1e300;
+  double case_repeated_cpu = 1e300;
+  for (int round = 0; round < kRounds; ++round) {
     const double c0 = thread_cpu_seconds();
     for (int k = 0; k < probe_cases; ++k) {
       db::xml::BuildOptions bo;
-      bo.overrides = {{"WOB", wob_of(k, probe_cases)}, {"t_run", t_run}};
+      bo.overrides = {{"WOB", wob_of(slot(round, 0, k), slots)}, {"t_run", t_run}};
       (void)db::xml::build(spec, bo);
     }
     build_cold = std::min(build_cold, (thread_cpu_seconds() - c0) / probe_cases);
@@ -78,7 +100,7 @@ int main(int argc, char** argv) {
     const double c1 = thread_cpu_seconds();
     for (int k = 0; k < probe_cases; ++k) {
       db::xml::BuildOptions bo;
-      bo.overrides = {{"WOB", wob_of(k, probe_cases)}, {"t_run", t_run}};
+      bo.overrides = {{"WOB", wob_of(slot(round, 1, k), slots)}, {"t_run", t_run}};
       bo.compile.cache = cache;
       (void)db::xml::build(spec, bo);
     }
@@ -92,7 +114,7 @@ int main(int argc, char** argv) {
     const double c2 = thread_cpu_seconds();
     for (int k = 0; k < probe_cases; ++k) {
       db::app::RunOptions ro;
-      ro.overrides = {{"WOB", wob_of(k, probe_cases)}, {"t_run", t_run}};
+      ro.overrides = {{"WOB", wob_of(slot(round, 2, k), slots)}, {"t_run", t_run}};
       ro.quiet = true;
       ro.compile_cache = run_cache;
       const auto rep = db::app::run_model(spec, ro);
@@ -103,12 +125,29 @@ int main(int argc, char** argv) {
       case_cpu = per_case;
       integration = wall / probe_cases;
     }
+
+    const double c3 = thread_cpu_seconds();
+    for (int k = 0; k < probe_cases; ++k) (void)plan.compute(static_cast<std::size_t>(slot(round, 3, k)), nullptr);
+    point_cpu = std::min(point_cpu, (thread_cpu_seconds() - c3) / probe_cases);
+
+    // The whole case again on values this thread has seen (round 0's cold builds): what the memo saves.
+    const double c4 = thread_cpu_seconds();
+    for (int k = 0; k < probe_cases; ++k) {
+      db::app::RunOptions ro;
+      ro.overrides = {{"WOB", wob_of(slot(0, 0, k), slots)}, {"t_run", t_run}};
+      ro.quiet = true;
+      ro.compile_cache = run_cache;
+      (void)db::app::run_model(spec, ro);
+    }
+    case_repeated_cpu = std::min(case_repeated_cpu, (thread_cpu_seconds() - c4) / probe_cases);
   }
 
-  // 3. The sweep command's own path, on 1 and 2 threads.
+  // 4. The sweep command's own path (plan, points, rows appended to sweep.partial.csv and flushed,
+  // sweep.csv written), on 1 and 2 threads, alternating, best (least wall) of three of each.
   const auto out = std::filesystem::temp_directory_path() / ("drillbond_bench_sweep_" + std::to_string(::getpid()));
-  double sweep_wall[2] = {0, 0}, sweep_cpu[2] = {0, 0};
-  for (unsigned threads = 1; threads <= 2; ++threads) {
+  double sweep_wall[2] = {1e300, 1e300}, sweep_cpu[2] = {0, 0};
+  for (int round = 0; round < 6; ++round) {
+    const unsigned threads = 1 + static_cast<unsigned>(round % 2);
     db::app::SweepOptions o;
     o.model = model;
     o.out_dir = (out / std::to_string(threads)).string();
@@ -125,8 +164,11 @@ int main(int argc, char** argv) {
     o.plots = false;
     const double w0 = wall_seconds(), c0 = cpu_seconds();
     db::app::run_sweep(o);
-    sweep_wall[threads - 1] = wall_seconds() - w0;
-    sweep_cpu[threads - 1] = cpu_seconds() - c0;
+    const double wall = wall_seconds() - w0, cpu = cpu_seconds() - c0;
+    if (wall < sweep_wall[threads - 1]) {
+      sweep_wall[threads - 1] = wall;
+      sweep_cpu[threads - 1] = cpu;
+    }
   }
   std::filesystem::remove_all(out);
 
@@ -135,15 +177,21 @@ int main(int argc, char** argv) {
   std::printf("%-52s %12s\n", "per case", "ms");
   std::printf("%-52s %12.3f\n", "build + compile, no cache (CPU)", 1e3 * build_cold);
   std::printf("%-52s %12.3f\n", "build + compile, shared CompileCache (CPU)", 1e3 * build_cached);
-  std::printf("%-52s %12.3f\n", "whole case: build, compile, simulate, metrics (CPU)", 1e3 * case_cpu);
+  std::printf("%-52s %12.3f\n", "whole case: build, compile, simulate + audit (CPU)", 1e3 * case_cpu);
+  std::printf("%-52s %12.3f\n", "the same on values seen before (expression memo)", 1e3 * case_repeated_cpu);
   std::printf("%-52s %12.3f\n", "of which integration (wall, RunStats)", 1e3 * integration);
   // The simulation is what a case costs beyond its build: the ratio is the sweep's overhead per case.
   const double simulation = case_cpu - build_cached;
   std::printf("%-52s %12.3f\n", "simulation = whole case - build (CPU)", 1e3 * simulation);
   std::printf("case / simulation: %.2fx (CPU of this thread, best of 3 rounds of %d cases)\n", case_cpu / simulation,
               probe_cases);
-  std::printf("sweep of %d cases: 1 thread %.3f s wall (%.3f s CPU), 2 threads %.3f s wall (%.3f s CPU): %.2fx\n",
-              cases, sweep_wall[0], sweep_cpu[0], sweep_wall[1], sweep_cpu[1], sweep_wall[0] / sweep_wall[1]);
+  std::printf("%-52s %12.3f\n", "sweep point: whole case, no audit, metrics, cells (CPU)", 1e3 * point_cpu);
+  std::printf("%-52s %12.3f\n", "1-thread sweep, process CPU per case", 1e3 * sweep_cpu[0] / cases);
+  std::printf("%-52s %12.3f\n", "  of which beyond its points (rows, files, plan)",
+              1e3 * (sweep_cpu[0] / cases - point_cpu));
+  std::printf(
+      "sweep of %d cases (best of 3): 1 thread %.3f s wall (%.3f s CPU), 2 threads %.3f s wall (%.3f s CPU): %.2fx\n",
+      cases, sweep_wall[0], sweep_cpu[0], sweep_wall[1], sweep_cpu[1], sweep_wall[0] / sweep_wall[1]);
   std::printf("per case in the 1-thread sweep: %.3f ms wall\n", 1e3 * sweep_wall[0] / cases);
   return 0;
 }
