@@ -23,7 +23,7 @@ note "drillbond_bench, all"
 # Section 10: the issue-16 rows, median of 3 repetitions.
 note "drillbond_bench, issue 16 rows x3"
 "$B/drillbond_bench" \
-  --benchmark_filter='^(Rhs/(contact5|modal50x3|chain)/(hand|codegen|framework)(/1000)?$|Run/dopri5/|AllocStep/)' \
+  --benchmark_filter='^(Rhs/(contact5|modal50x3|chain)/(hand|codegen|framework)(/1000)?$|Run/dopri5/|AllocStep/|Ensemble/)' \
   --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
   --benchmark_out="$OUT/issue16.json" --benchmark_out_format=json > "$OUT/issue16.txt"
 # Section 4: chains up to 100,000 elements.

@@ -56,6 +56,22 @@ def main():
         print(f"\nSciPy RK45: {scipy['wall_seconds']:.1f} s wall, {scipy['rhs_evaluations']} RHS; "
               f"framework dopri5 (events) is **{scipy['wall_seconds'] / t(B['Run/dopri5/framework/events'], 's'):.0f}x** faster, "
               f"rk-merson (events) **{scipy['wall_seconds'] / t(B['Run/rk-merson/framework/events'], 's'):.0f}x**.")
+    e = B.get("Ensemble/dopri5/contact5")
+    if e:
+        print(f"\n## Whole runs over an ensemble of {e['members']:.0f} initial amplitudes, dopri5, 100 s each (CPU ms, mean)\n")
+        print("| contender | ratio to hand odeint | CPU ms per run | mean steps (+- s.e.) |")
+        print("|---|---|---|---|")
+        print(f"| generated f, sim/'s driver | **{e['codegen_over_hand']:.3f}x** | {e['codegen_ms']:.1f} +- {e['codegen_ms_sem']:.1f} | "
+              f"{e['codegen_steps']:.0f} +- {e['codegen_steps_sem']:.0f} |")
+        print(f"| interpreter, sim/'s driver | **{e['framework_over_hand']:.3f}x** | {e['framework_ms']:.1f} | "
+              f"{e['framework_steps']:.0f} +- {e['framework_steps_sem']:.0f} |")
+        print(f"| hand f, sim/'s driver (odeint's steps exactly) | {e['driver_on_hand_over_hand']:.3f}x | {e['driver_on_hand_ms']:.1f} | = hand |")
+        print(f"| hand f, odeint `integrate_times` (reference) | 1 | {e['hand_ms']:.1f} +- {e['hand_ms_sem']:.1f} | "
+              f"{e['hand_steps']:.0f} +- {e['hand_steps_sem']:.0f} |")
+    d = B.get("Divergence/dopri5/contact5")
+    if d:
+        print(f"\nHand and generated trajectories part (|w| difference > 1e-3 c) at t = {d['t_split']:.3f} s; over the first half of that "
+              f"{d['steps_hand_before']:.0f} against {d['steps_codegen_before']:.0f} steps, w within {d['max_w_diff_before']:.2e} m.")
     print("\n## Integrator catalog, contact model, 1 s, accuracy 1e-6\n")
     print("| method | events | CPU ms | steps | RHS | failed | located events | max abs err w [m] | completed |")
     print("|---|---|---|---|---|---|---|---|---|")
