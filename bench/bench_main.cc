@@ -3,6 +3,7 @@
 //   Rhs/...       one f(t, x) evaluation: framework (CompiledModel::derivatives) vs hand-written
 //   AllocStep/... heap allocations per accepted integrator step after set-up (differenced runs)
 //   Run/...       whole runs of the contact model: 100 s simulated, output every 1 ms into a buffer
+//   Ensemble/...  the same over 32 initial amplitudes (ensemble means); Divergence/... where two trajectories part
 //   Catalog/...   every method of integrator_catalog() on the contact model, events on/off
 //   Build/..., ChainRhs/...  model build time and RHS time vs size (chains of masses and springs)
 //   .../codegen   the same with the generated RHS (compiler/codegen.h); Codegen/... its compile and load cost
