@@ -2,9 +2,11 @@
 // MassImbalance: a rotating unbalance m_e at radius e turning at Omega, projected on one lateral
 // plane: F(t) = m_e e Omega^2 cos(Omega t + phase), applied as an effort source at a span point.
 // See docs/components/MassImbalance.md.
+#include <optional>
 #include <string>
 
 #include "components/force_source.h"
+#include "components/unbalance_coupling.h"
 
 namespace drillbond::components {
 
@@ -21,10 +23,17 @@ class CosineForceLaw final : public Law {
   double a_, w_, phi_;
 };
 
+// With the optional `spin` port connected the unbalance turns with that rotation instead (angle theta
+// integrated from its flow Omega): F = m_e e Omega^2 cos(theta + phase), and the rotation carries the
+// reaction torque (components/unbalance_coupling.h).
 class MassImbalance final : public ForceSource {
  public:
   explicit MassImbalance(const ComponentArgs& args);
   static ComponentInfo info();
+  PortRef port(const std::string& port) const override;
+  void build(const BuildContext& ctx) override;
+  std::shared_ptr<OutputFunction> output(const std::string& name) const override;
+  std::vector<std::string> notes() const override;
 
   double omega() const { return omega_; }                               // rad/s
   double force_amplitude() const { return m_ * e_ * omega_ * omega_; }  // N
@@ -32,6 +41,8 @@ class MassImbalance final : public ForceSource {
  private:
   LawPtr force_law(const std::string& port) const override;
   double m_, e_, omega_, phi_;
+  bool rpm_given_;
+  std::optional<SpinCoupledUnbalance> spin_;  // set by build when the spin port is connected
 };
 
 }  // namespace drillbond::components

@@ -56,14 +56,15 @@ RadialFrictionLaw::RadialFrictionLaw(std::string field_id, double c, double K, d
     : RadialFrictionLaw(std::move(field_id), RadialContactLaw(c, K, e), mu, rc, omega, v_reg) {}
 
 RadialFrictionLaw::RadialFrictionLaw(std::string field_id, RadialContactLaw normal, double mu, double rc, double omega,
-                                     double v_reg)
-    : Law(2, 2),
+                                     double v_reg, bool spin_port)
+    : Law(spin_port ? 3 : 2, spin_port ? 3 : 2),
       field_(std::move(field_id)),
       normal_(std::move(normal)),
       mu_(mu),
       rc_(rc),
       omega_(omega),
-      vreg_(v_reg) {}
+      vreg_(v_reg),
+      spin_(spin_port) {}
 
 LawPtr RadialFrictionLaw::bind(const StateResolver& states) const {
   const auto x = states.find_state(field_ + ".state1"), y = states.find_state(field_ + ".state2");
@@ -74,25 +75,33 @@ LawPtr RadialFrictionLaw::bind(const StateResolver& states) const {
   return bound;
 }
 
-void RadialFrictionLaw::force(double x, double y, double vx, double vy, double out[2]) const {
+double RadialFrictionLaw::force_and_torque(double x, double y, double vx, double vy, double omega,
+                                           double out[2]) const {
   const double r = std::hypot(x, y), F = normal_.force(r);
   if (F == 0.0) {
     out[0] = out[1] = 0.0;
-    return;
+    return 0.0;
   }
   const double tx = -y / r, ty = x / r;
-  const double vt = rc_ * omega_ + vx * tx + vy * ty;
+  const double vt = rc_ * omega + vx * tx + vy * ty;
   const double Ft = mu_ * F * std::tanh(vt / vreg_);
   out[0] = Ft * tx;
   out[1] = Ft * ty;
+  return Ft * rc_;
 }
 
 void RadialFrictionLaw::evaluate(const double* in, double* out, const LawContext& ctx) const {
-  force(ctx.x[ix_], ctx.x[iy_], in[0], in[1], out);
+  if (spin_) out[2] = force_and_torque(ctx.x[ix_], ctx.x[iy_], in[0], in[1], in[2], out);
+  else force(ctx.x[ix_], ctx.x[iy_], in[0], in[1], out);
 }
 
 std::string RadialFrictionLaw::describe(const std::vector<std::string>& n) const {
   const std::string fx = n.size() > 0 ? n[0] : "f1", fy = n.size() > 1 ? n[1] : "f2";
+  if (spin_) {
+    const std::string w = n.size() > 2 ? n[2] : "f3";
+    return format_number(mu_) + " * F_n(" + field_ + ") * tanh((" + format_number(rc_) + " * " + w + " + t.(" + fx +
+           ", " + fy + ")) / " + format_number(vreg_) + ") * (t, " + format_number(rc_) + "), t = (-y, x)/r";
+  }
   return format_number(mu_) + " * F_n(" + field_ + ") * tanh((" + format_number(rc_ * omega_) + " + t.(" + fx + ", " +
          fy + ")) / " + format_number(vreg_) + ") * t, t = (-y, x)/r";
 }
@@ -197,7 +206,7 @@ RadialContact::RadialContact(const ComponentArgs& a)
       line_(a.get("law") == 1.0) {}
 
 PortRef RadialContact::port(const std::string& port) const {
-  if (port != "x" && port != "y") unknown_port(port, {"x", "y"});
+  if (port != "x" && port != "y" && port != "spin") unknown_port(port, {"x", "y", "spin"});
   return PortRef{id() + "." + port, port};
 }
 
@@ -216,6 +225,8 @@ void RadialContact::build(const BuildContext& ctx) {
   };
   element(id() + ".x", ElementKind::One, nullptr, {});
   element(id() + ".y", ElementKind::One, nullptr, {});
+  spin_connected_ = ctx.connected("spin");
+  if (spin_connected_) element(spin_junction(), ElementKind::One, nullptr, {});
   element(field_element(), ElementKind::CField, std::make_shared<RadialContactLaw>(normal_), {x0_, y0_});
   g.add_bond(id() + ".x", field_element(), where());
   g.add_bond(id() + ".y", field_element(), where());
@@ -227,9 +238,12 @@ void RadialContact::build(const BuildContext& ctx) {
   }
   if (mu_ > 0) {
     element(friction_element(), ElementKind::RField,
-            std::make_shared<RadialFrictionLaw>(field_element(), normal_, mu_, rc_, omega_, vreg_), {});
+            std::make_shared<RadialFrictionLaw>(field_element(), normal_, mu_, rc_, omega_, vreg_, spin_connected_),
+            {});
     g.add_bond(id() + ".x", friction_element(), where());
     g.add_bond(id() + ".y", friction_element(), where());
+    // Third port: the friction torque loads the rotation the spin port connects to.
+    if (spin_connected_) g.add_bond(spin_junction(), friction_element(), where());
   }
 }
 
@@ -274,29 +288,39 @@ std::shared_ptr<OutputFunction> RadialContact::output(const std::string& name) c
   if (name == "force_y")
     return std::make_shared<BondVariableOutput>(field_element(), BondVariableOutput::Which::Effort, 1.0, 1);
   if (name == "friction_power" && mu_ > 0) {
+    // Power into the friction R-field over all its ports: with the spin port connected the whole
+    // dissipation mu F tanh(v_t / v_reg) v_t >= 0; at a constant rpm the lateral part alone.
     class P final : public OutputFunction {
      public:
-      explicit P(std::string el) : el_(std::move(el)) {}
+      P(std::string el, std::size_t ports) : el_(std::move(el)), n_(ports) {}
       void bind(const ModelLayout& l) override {
-        for (std::size_t k = 0; k < 2; ++k) {
+        for (std::size_t k = 0; k < n_; ++k) {
           e_[k] = l.effort_slot(el_, k);
           f_[k] = l.flow_slot(el_, k);
           s_[k] = l.inward_sign(el_, k);
         }
       }
       double value(const RunView& r) const override {
-        return s_[0] * r.vars[e_[0]] * r.vars[f_[0]] + s_[1] * r.vars[e_[1]] * r.vars[f_[1]];
+        double p = 0;
+        for (std::size_t k = 0; k < n_; ++k) p += s_[k] * r.vars[e_[k]] * r.vars[f_[k]];
+        return p;
       }
 
      private:
       std::string el_;
-      std::size_t e_[2] = {0, 0}, f_[2] = {0, 0};
-      double s_[2] = {1, 1};
+      std::size_t n_;
+      std::size_t e_[3] = {0, 0, 0}, f_[3] = {0, 0, 0};
+      double s_[3] = {1, 1, 1};
     };
-    return std::make_shared<P>(friction_element());
+    return std::make_shared<P>(friction_element(), spin_connected_ ? 3 : 2);
   }
+  if (name == "friction_torque" && mu_ > 0 && spin_connected_)
+    return std::make_shared<BondVariableOutput>(friction_element(), BondVariableOutput::Which::Effort, 1.0, 2);
+  if (name == "angular_velocity" && spin_connected_)
+    return std::make_shared<BondVariableOutput>(spin_junction(), BondVariableOutput::Which::Flow);
   unknown_output(name, {"radial_deflection", "penetration", "force", "elastic_force", "in_contact", "orbit_angle",
-                        "force_x", "force_y", "friction_power (friction > 0)"});
+                        "force_x", "force_y", "friction_power (friction > 0)",
+                        "friction_torque (friction > 0, spin connected)", "angular_velocity (spin connected)"});
 }
 
 std::vector<std::string> RadialContact::notes() const {
@@ -307,6 +331,11 @@ std::vector<std::string> RadialContact::notes() const {
                   format_number(c_) + " m");
   if (mu_ > 0 && omega_ != 0 && rc_ == 0)
     out.push_back("friction with rpm != 0 but collar_radius = 0: the collar's surface speed is ignored");
+  if (spin_connected_ && omega_ != 0)
+    out.push_back("rpm = " + format_number(omega_ * 30.0 / kPi) +
+                  " is not used: the spin port is connected, the friction reads the collar's angular velocity there");
+  if (spin_connected_ && !(mu_ > 0 && rc_ > 0))
+    out.push_back("the spin port is connected but friction or collar_radius is 0: no torque reaches the rotation");
   return out;
 }
 
@@ -320,7 +349,8 @@ ComponentInfo RadialContact::info() {
   info.summary =
       "Wellbore wall around a point in two lateral planes: radial force F = K pos(r - c)^e (Hertz point) or Johnson's "
       "line-contact law along (x, y)/r (a 2-port C-field), optional Hunt-Crossley normal damping and Coulomb friction "
-      "mu F against the rotating collar surface (2-port R-fields).";
+      "mu F against the rotating collar surface (2-port R-fields); the optional spin port takes the collar's angular "
+      "velocity from a rotation and loads it with the friction torque.";
   const double inf = 1e300;
   info.parameters = {
       {"clearance", "m", "radial clearance c = (D_hole - D_o)/2", std::nullopt, 0, inf, true},
@@ -337,13 +367,19 @@ ComponentInfo RadialContact::info() {
        0, inf},
       {"friction", "1", "Coulomb friction coefficient mu (0 = none)", 0.0, 0, 2},
       {"collar_radius", "m", "collar outer radius r_c (surface speed r_c Omega)", 0.0, 0, inf},
-      {"rpm", "rev/min", "rotary speed of the collar, counter-clockwise from +x to +y", 0.0},
+      {"rpm", "rev/min",
+       "rotary speed of the collar, counter-clockwise from +x to +y (not used when the spin port is connected)", 0.0},
       {"friction_velocity", "m/s", "regularisation: tanh(v_t / v_reg) replaces sign(v_t)", 1e-3, 0, inf, true},
   };
   info.ports = {{"x", PortDomain::Lateral, PortEnd::SpringLike,
                  "1-junction at the point's x velocity; effort = x force exerted by the string on the wall. "
                  "<connect from=\"bha.p.x\" to=\"wall.x\"/>"},
-                {"y", PortDomain::Lateral, PortEnd::SpringLike, "same for y (a wall acts on one point)"}};
+                {"y", PortDomain::Lateral, PortEnd::SpringLike, "same for y (a wall acts on one point)"},
+                {"spin", PortDomain::Rotational, PortEnd::SpringLike,
+                 "optional: 1-junction at the collar's angular velocity Omega (x -> y positive, the drilling "
+                 "direction); effort = friction torque mu F tanh(v_t / v_reg) r_c the collar exerts on the wall. "
+                 "Connected, the friction slides at v_t = r_c Omega + t.(x', y') and its torque loads the rotation: "
+                 "<connect from=\"pipe.bottom\" to=\"wall.spin\"/>"}};
   info.outputs = {
       {"radial_deflection", "m", "r = sqrt(x^2 + y^2) seen by the wall"},
       {"penetration", "m", "pos(r - c)"},
@@ -354,7 +390,11 @@ ComponentInfo RadialContact::info() {
       {"force_x", "N", "x component of the normal force on the wall"},
       {"force_y", "N", "y component"},
       {"friction_power", "W",
-       "friction > 0 only: power into the friction R-field (negative when the rotating collar drives whirl)"},
+       "friction > 0 only: power into the friction R-field (at a constant rpm negative when the rotating collar "
+       "drives whirl; with the spin port connected the whole dissipation F_t v_t >= 0)"},
+      {"friction_torque", "N*m",
+       "friction > 0, spin connected: torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation"},
+      {"angular_velocity", "rad/s", "spin connected: the collar's angular velocity Omega"},
   };
   info.example = {{{"clearance", 0.02}, {"stiffness", 1e8}, {"friction", 0.3}, {"collar_radius", 0.1}, {"rpm", 60.0}},
                   {}};

@@ -54,24 +54,32 @@ class RadialDamperLaw final : public Law {
 // tangential unit vector, v_t = r_collar Omega + (x y' - y x')/r the sliding velocity of the collar
 // surface against the wall (rotation about +z, x -> y positive). e is the force the string exerts
 // on the wall; the wall's friction on the string is -e. Reads (x, y) from the C-field's states.
+// With `spin_port` the law has a third port whose flow is the collar's angular velocity Omega (used
+// instead of the constant `omega`) and whose effort is the friction torque mu F tanh(v_t / v_reg) r_c
+// the collar exerts on the wall: the power in, mu F tanh(v_t / v_reg) v_t, is then >= 0.
 class RadialFrictionLaw final : public Law {
  public:
   RadialFrictionLaw(std::string field_id, double clearance, double stiffness, double exponent, double mu,
                     double collar_radius, double omega, double v_reg);
   RadialFrictionLaw(std::string field_id, RadialContactLaw normal, double mu, double collar_radius, double omega,
-                    double v_reg);
+                    double v_reg, bool spin_port = false);
   void evaluate(const double* in, double* out, const LawContext& ctx) const override;
   LawPtr bind(const StateResolver& states) const override;
   bool depends_on_state() const override { return true; }
   std::string describe(const std::vector<std::string>& input_names) const override;
-  // (e_x, e_y) at displacement (x, y) and velocity (vx, vy).
-  void force(double x, double y, double vx, double vy, double out[2]) const;
+  // (e_x, e_y) at displacement (x, y) and velocity (vx, vy), the collar turning at the constant omega.
+  void force(double x, double y, double vx, double vy, double out[2]) const {
+    force_and_torque(x, y, vx, vy, omega_, out);
+  }
+  // (e_x, e_y) with the collar turning at `omega`; returns the friction torque mu F tanh(v_t / v_reg) r_c.
+  double force_and_torque(double x, double y, double vx, double vy, double omega, double out[2]) const;
 
  private:
   std::string field_;
   std::size_t ix_ = 0, iy_ = 0;
   RadialContactLaw normal_;
   double mu_, rc_, omega_, vreg_;
+  bool spin_;
 };
 
 class RadialContact final : public Component {
@@ -87,13 +95,15 @@ class RadialContact final : public Component {
   std::string field_element() const { return id() + ".wall"; }
   std::string friction_element() const { return id() + ".friction"; }
   std::string damper_element() const { return id() + ".damper"; }
+  std::string spin_junction() const { return id() + ".spin"; }  // 1: the collar's angular velocity
   const RadialContactLaw& normal_law() const { return normal_; }
 
  private:
   double c_, K_, e_, mu_, rc_, omega_, vreg_, lambda_;
   RadialContactLaw normal_;
   bool line_ = false;
-  double x0_ = 0, y0_ = 0;  // the point's initial displacement (set by build)
+  bool spin_connected_ = false;  // set by build: the friction reads Omega from the spin port
+  double x0_ = 0, y0_ = 0;       // the point's initial displacement (set by build)
 };
 
 }  // namespace drillbond::components

@@ -29,3 +29,4 @@ drillbond_test(component_top_drive_tests SOURCES top_drive_test.cc LIBS drillbon
 drillbond_test(component_stick_slip_xml_tests SOURCES stick_slip_xml_test.cc LIBS drillbond_components drillbond_xml drillbond_sim)
 drillbond_test(component_bha_axial_drag_tests SOURCES bha_axial_drag_test.cc LIBS drillbond_components drillbond_xml drillbond_sim)
 drillbond_test(component_depth_of_cut_bit_tests SOURCES depth_of_cut_bit_test.cc LIBS drillbond_components drillbond_sim)
+drillbond_test(component_spin_coupling_tests SOURCES spin_coupling_test.cc LIBS drillbond_components drillbond_xml)

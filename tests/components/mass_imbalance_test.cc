@@ -56,8 +56,12 @@ TEST(MassImbalance, Errors) {
     for (const auto& [k, v] : p) raw[k] = dc::RawParameter{v, {}};
     return dc::create_component("MassImbalance", "unb", {"m.xml", 2}, raw, {});
   };
-  std::string e = error_of([&] { make({{"mass", 1.0}, {"eccentricity", 0.1}}); });
-  EXPECT_TRUE(contains(e, "missing required parameter 'rpm' [rev/min]")) << e;
+  // rpm may be left out only for an unbalance turning with a rotation (its spin port connected).
+  auto no_rpm = make({{"mass", 1.0}, {"eccentricity", 0.1}});
+  BondGraph g0;
+  std::string e = error_of([&] { no_rpm->build(dc::Wiring().context(*no_rpm, g0)); });
+  EXPECT_TRUE(contains(e, "needs 'rpm'")) << e;
+  EXPECT_TRUE(contains(e, "unb.spin")) << e;
   e = error_of([&] { make({{"mass", -1.0}, {"eccentricity", 0.1}, {"rpm", 60.0}}); });
   EXPECT_TRUE(contains(e, "parameter 'mass' = -1 must be >= 0 kg")) << e;
   auto c = make({{"mass", 1.0}, {"eccentricity", 0.1}, {"rpm", 60.0}});
@@ -66,7 +70,7 @@ TEST(MassImbalance, Errors) {
   e = error_of([&] { c->build(wiring.context(*c, g)); });
   EXPECT_TRUE(contains(e, "component 'unb': port 'port' is not connected")) << e;
   e = error_of([&] { wiring.attach(*c, "bha"); });
-  EXPECT_TRUE(contains(e, "has no port 'bha' (ports: port)")) << e;
+  EXPECT_TRUE(contains(e, "has no port 'bha' (ports: port, spin)")) << e;
   wiring.attach(*c, "port");
   e = error_of([&] { wiring.attach(*c, "port"); });
   EXPECT_TRUE(contains(e, "connected more than once")) << e;
