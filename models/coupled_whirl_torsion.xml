@@ -78,7 +78,7 @@
   <case name="deviated"><set name="side" value="16.7e3"/></case>
   <plot name="speeds" y="surface_rpm,bit_rpm" title="Surface and bit speed"/>
   <plot name="wall_torque" y="wall_torque1,wall_torque2,wall_torque3" title="Wall-friction torque of the contacts"/>
-  <plot name="torque_on_bit" y="torque_on_bit" title="Torque on bit"/>
+  <plot name="torques" y="motor_torque,torque_on_bit" title="Top-drive motor torque and torque on bit"/>
   <plot name="contact" y="F1,F2,F3" title="Wall contact force"/>
   <plot name="orbit3" x="x3" y="y3" title="Orbit at span 3 (19 m)" equal_aspect="true"/>
   <plot name="radial3" y="r3" title="Radial deflection at span 3" hline="c"/>
