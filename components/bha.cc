@@ -40,6 +40,26 @@ class BhaStateOutput final : public OutputFunction {
   mutable std::vector<double> buf_;
 };
 
+// value = coef * sum of the third efforts (the friction torques) of the blade friction fields.
+class BhaBladeTorqueSum final : public OutputFunction {
+ public:
+  BhaBladeTorqueSum(std::vector<std::string> fields, double coef) : fields_(std::move(fields)), coef_(coef) {}
+  void bind(const ModelLayout& l) override {
+    slots_.clear();
+    for (const auto& f : fields_) slots_.push_back(l.effort_slot(f, 2));
+  }
+  double value(const RunView& r) const override {
+    double sum = 0;
+    for (const auto s : slots_) sum += r.vars[s];
+    return coef_ * sum;
+  }
+
+ private:
+  std::vector<std::string> fields_;
+  double coef_;
+  std::vector<std::size_t> slots_;
+};
+
 // One-plane wall contact of a stabilizer: e = K pos(|x| - c)^e sign(x); event |x| - c.
 class BhaPlaneContactLaw final : public Law {
  public:
@@ -393,6 +413,7 @@ const BhaLayout::Stabilizer* Bha::find_stabilizer(const std::string& name) const
 
 PortRef Bha::port(const std::string& port) const {
   if (axial_ && AxialLateralCoupling::is_port(port)) return axial_->port(port);
+  if (port == "spin") return PortRef{spin_junction(), "spin"};
   std::vector<std::string> names;
   for (const auto& p : points_) {
     if (p.internal) continue;
@@ -480,6 +501,16 @@ void Bha::build(const BuildContext& ctx) {
       }
       g.add_bond(base + ".sum", base, where());
     }
+  spin_connected_ = ctx.connected("spin");
+  if (spin_connected_) {
+    element(spin_junction(), ElementKind::One);
+    // Without blade friction nothing loads the rotation: a zero-torque R keeps the junction joined.
+    if (std::none_of(layout_.stabilizers.begin(), layout_.stabilizers.end(),
+                     [&](const auto& st) { return !st.pinned && st.friction > 0 && planes_ == 2; })) {
+      element(spin_junction() + ".free", ElementKind::R, std::make_shared<LinearLaw>(0.0));
+      g.add_bond(spin_junction(), spin_junction() + ".free", where());
+    }
+  }
   // Wall contacts of the contact stabilizers, on their own points.
   // A blade touches at both ends, each with half the stiffness.
   for (const auto& st : layout_.stabilizers) {
@@ -499,12 +530,13 @@ void Bha::build(const BuildContext& ctx) {
         // blade_diameter / 2, whirl + rotation), as RadialContact's.
         if (st.friction > 0) {
           const std::string fr = friction_element(contact.first);
-          element(
-              fr, ElementKind::RField,
-              std::make_shared<RadialFrictionLaw>(wall, RadialContactLaw(st.clearance, K, contact_exponent_),
-                                                  st.friction, 0.5 * st.blade_diameter, omega_, friction_velocity_));
+          element(fr, ElementKind::RField,
+                  std::make_shared<RadialFrictionLaw>(wall, RadialContactLaw(st.clearance, K, contact_exponent_),
+                                                      st.friction, 0.5 * st.blade_diameter, omega_, friction_velocity_,
+                                                      spin_connected_));
           g.add_bond(base + ".x", fr, where());
           g.add_bond(base + ".y", fr, where());
+          if (spin_connected_) g.add_bond(spin_junction(), fr, where());  // the friction torque loads the rotation
         }
       } else {
         element(wall, ElementKind::C, std::make_shared<BhaPlaneContactLaw>(st.clearance, K, contact_exponent_), {x0});
@@ -567,6 +599,14 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
           for (std::size_t k = N; k < phi.size(); ++k) v += phi[k] * x[k];
           return std::hypot(u, v);
         });
+      }
+      if (const auto* st = find_stabilizer(head);
+          st && st->friction > 0 && spin_connected_ && (rest == "friction_force" || rest == "friction_torque")) {
+        // The friction fields' third efforts are the torques F_t r_b: their sum, or minus it over r_b
+        // for the wall's tangential force on the blades along t.
+        std::vector<std::string> fields;
+        for (const auto& contact : st->contacts()) fields.push_back(friction_element(contact.first));
+        return std::make_shared<BhaBladeTorqueSum>(fields, rest == "friction_torque" ? 1.0 : -2.0 / st->blade_diameter);
       }
       if (const auto* st = find_stabilizer(head); st && st->friction > 0 && rest == "friction_force") {
         // The wall's tangential force on the blades along t = (-y, x) / r, summed over the blade's contacts.
@@ -643,6 +683,8 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
     known.push_back(p.name + ".radial");
     if (p.internal) known.push_back(p.name + ".side_force");
     if (const auto* st = find_stabilizer(p.name); st && st->friction > 0) known.push_back(p.name + ".friction_force");
+    if (const auto* st = find_stabilizer(p.name); st && st->friction > 0 && spin_connected_)
+      known.push_back(p.name + ".friction_torque");
   }
   const std::string range = " (n = 1.." + std::to_string(n_modes_) + ")";
   known.push_back("mode<n>.x.displacement" + range);
@@ -671,6 +713,9 @@ std::vector<std::string> Bha::notes() const {
                     " has negative modal stiffness: the axial compression buckles the BHA between its supports");
       break;
     }
+  if (spin_connected_ && std::none_of(layout_.stabilizers.begin(), layout_.stabilizers.end(),
+                                      [](const auto& st) { return !st.pinned && st.friction > 0; }))
+    out.push_back("the spin port is connected but no contact stabilizer has friction: nothing loads the rotation");
   return out;
 }
 
@@ -736,7 +781,9 @@ ComponentInfo Bha::info() {
       {"initial_velocity_y", "m/s", "initial modal velocity of mode initial_mode in plane y (starts a whirl orbit)",
        0.0},
       {"initial_mode", "1", "the mode given initial_amplitude / initial_velocity_y", 1.0, 1, 200, false, true},
-      {"rpm", "rev/min", "rotary speed of the string (counter-clockwise from +x to +y) for the blades' wall friction",
+      {"rpm", "rev/min",
+       "rotary speed of the string (counter-clockwise from +x to +y) for the blades' wall friction (not used with "
+       "the spin port connected)",
        0.0},
       {"friction_velocity", "m/s", "blade friction regularisation: tanh(v_t / v_reg) replaces sign(v_t)", 1e-3, 0, inf,
        true},
@@ -787,6 +834,11 @@ ComponentInfo Bha::info() {
                  0},
                 {"<point>.y", PortDomain::Lateral, PortEnd::MassLike, "the same in plane y (planes = 2)", 0},
                 {"<point>", PortDomain::Lateral, PortEnd::MassLike, "planes = 1 only: the same as <point>.x", 0}};
+  info.ports.push_back({"spin", PortDomain::Rotational, PortEnd::SpringLike,
+                        "optional: 1-junction at the string's angular velocity Omega (x -> y positive); effort = the "
+                        "contact stabilizers' friction torque. Connected, their blades slide at r_b Omega + whirl "
+                        "instead of the constant rpm and the torque loads that rotation: <connect from=\"pipe.bottom\" "
+                        "to=\"bha.spin\"/>"});
   for (auto& p : AxialLateralCoupling::ports()) info.ports.push_back(std::move(p));
   info.outputs = {
       {"<point>.x.displacement", "m", "w_x(s) = sum phi_n(s) eta_xn (points and contact stabilizers)"},
@@ -798,6 +850,9 @@ ComponentInfo Bha::info() {
       {"<point>.friction_force", "N",
        "stabilizers with friction only: the wall's tangential force on the blades along (-y, x)/r (- mu N when the "
        "blades slide forward)"},
+      {"<point>.friction_torque", "N*m",
+       "the torque of the wall's friction on the blades against the rotation, mu N r_b tanh(v_t / v_reg) summed over "
+       "the blade's contacts (stabilizers with friction, spin connected)"},
       {"mode<n>.x.displacement", "m", "modal displacement eta_n in plane x (y likewise)"},
       {"frequency<n>", "Hz", "FE natural frequency of mode n under the axial force (negative: statically unstable)"},
       {"participation", "1", "sum of the retained modes' effective lateral mass fractions"},

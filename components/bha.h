@@ -112,6 +112,9 @@ class Bha final : public Component {
   std::string contact_element(const std::string& stabilizer) const { return id() + "." + stabilizer + ".wall"; }
   std::string friction_element(const std::string& contact) const { return id() + "." + contact + ".friction"; }
   double rotary_speed() const { return omega_; }  // [rad/s], counter-clockwise from +x to +y
+  // Optional rotational port: the blades' friction slides at the flow of this 1-junction instead of the
+  // constant rpm and its torque loads the rotation connected there (as RadialContact's spin port).
+  std::string spin_junction() const { return id() + ".spin"; }
   // With torque != 0 (planes = 2) the one-port C's become one C-field over both planes' modal
   // displacements and the end-slope torque part Se sources, as MultiSpanBha (components/modal_torque.h).
   double torque() const { return torque_; }
@@ -148,6 +151,7 @@ class Bha final : public Component {
   std::size_t n_modes_ = 0, planes_ = 2;
   double zeta_ = 0, contact_stiffness_ = 0, contact_exponent_ = 1;
   double omega_ = 0, friction_velocity_ = 1e-3;  // blade friction: rotary speed, tanh regularisation
+  bool spin_connected_ = false;                  // set by build: the blade friction reads Omega at spin
   double bit_force_ = 0, bit_force_order_ = 1;
   double torque_ = 0;
   Eigen::MatrixXd torque_w_, torque_s_;  // modal torque coupling W_m, S_m (empty without torque)

@@ -86,9 +86,9 @@ ComponentInfo MassImbalance::info() {
   info.outputs = {
       {"force", "N", "F(t), the source's effort"},
       {"power", "W", "power delivered into the string, F(t) times the point velocity"},
-      {"angle", "rad", "spin connected: the rotation angle theta (0 at t = 0)"},
-      {"angular_velocity", "rad/s", "spin connected: Omega"},
-      {"torque", "N*m", "spin connected: reaction torque the unbalance exerts against the rotation"},
+      {"angle", "rad", "the rotation angle theta, 0 at t = 0 (spin connected)"},
+      {"angular_velocity", "rad/s", "the angular velocity Omega of the rotation (spin connected)"},
+      {"torque", "N*m", "reaction torque the unbalance exerts against the rotation (spin connected)"},
   };
   info.example = {{{"mass", 2.0}, {"eccentricity", 0.05}, {"rpm", 120.0}}, {}};
   return info;

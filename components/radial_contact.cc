@@ -226,7 +226,14 @@ void RadialContact::build(const BuildContext& ctx) {
   element(id() + ".x", ElementKind::One, nullptr, {});
   element(id() + ".y", ElementKind::One, nullptr, {});
   spin_connected_ = ctx.connected("spin");
-  if (spin_connected_) element(spin_junction(), ElementKind::One, nullptr, {});
+  if (spin_connected_) {
+    element(spin_junction(), ElementKind::One, nullptr, {});
+    // Without friction nothing loads the rotation: a zero-torque R keeps the junction joined.
+    if (!(mu_ > 0)) {
+      element(spin_junction() + ".free", ElementKind::R, std::make_shared<LinearLaw>(0.0), {});
+      g.add_bond(spin_junction(), spin_junction() + ".free", where());
+    }
+  }
   element(field_element(), ElementKind::CField, std::make_shared<RadialContactLaw>(normal_), {x0_, y0_});
   g.add_bond(id() + ".x", field_element(), where());
   g.add_bond(id() + ".y", field_element(), where());
@@ -393,8 +400,8 @@ ComponentInfo RadialContact::info() {
        "friction > 0 only: power into the friction R-field (at a constant rpm negative when the rotating collar "
        "drives whirl; with the spin port connected the whole dissipation F_t v_t >= 0)"},
       {"friction_torque", "N*m",
-       "friction > 0, spin connected: torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation"},
-      {"angular_velocity", "rad/s", "spin connected: the collar's angular velocity Omega"},
+       "torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation (friction > 0, spin connected)"},
+      {"angular_velocity", "rad/s", "the collar's angular velocity Omega (spin connected)"},
   };
   info.example = {{{"clearance", 0.02}, {"stiffness", 1e8}, {"friction", 0.3}, {"collar_radius", 0.1}, {"rpm", 60.0}},
                   {}};

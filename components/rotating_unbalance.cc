@@ -84,9 +84,9 @@ ComponentInfo RotatingUnbalance::info() {
                   {"force_y", "N", "F_y(t) (y connected)"},
                   {"power_x", "W", "power delivered into the point through x (x connected)"},
                   {"power_y", "W", "power delivered into the point through y (y connected)"},
-                  {"angle", "rad", "spin connected: the rotation angle theta (0 at t = 0)"},
-                  {"angular_velocity", "rad/s", "spin connected: Omega"},
-                  {"torque", "N*m", "spin connected: reaction torque the unbalance exerts against the rotation"}};
+                  {"angle", "rad", "the rotation angle theta, 0 at t = 0 (spin connected)"},
+                  {"angular_velocity", "rad/s", "the angular velocity Omega of the rotation (spin connected)"},
+                  {"torque", "N*m", "reaction torque the unbalance exerts against the rotation (spin connected)"}};
   info.example = {{{"mass", 2.0}, {"eccentricity", 0.05}, {"rpm", 120.0}}, {}};
   return info;
 }

@@ -279,6 +279,57 @@ TEST(SpinCoupling, FreeRotorPaysForTheUnbalanceWork) {
   EXPECT_LT(worst_audit, 1e-9 * E0);
 }
 
+// A Bha's contact stabilizer with friction, its spin port on a rotor: pressed d into the wall (the
+// wall field's states set directly, the BHA at rest) the blade's friction mu K d tanh(r_b Omega / v_reg)
+// (r_b = blade_diameter / 2) brakes the rotor by r_b times it, and the outputs say so. Then a run from a
+// modal deflection 2 mm beyond the clearance: the rotor slows down and the audit closes.
+TEST(SpinCoupling, BhaBladeFrictionLoadsTheRotationAtItsSpinPort) {
+  const double K = 1e7, c = 0.01, rb = 0.14, mu = 0.3, vreg = 0.5, J = 5.0, d = 2e-3;
+  const auto model = [&](double amplitude) {
+    return xml::load_string(R"(<model name="m">
+  <component id="bha" type="Bha" planes="2" modes="4" element_length="0.5" include_weight="0" hole_diameter="0.3"
+             damping_ratio="0.02" contact_stiffness="1e7" contact_exponent="1" friction_velocity="0.5"
+             initial_amplitude=")" +
+                            std::to_string(amplitude) + R"(">
+    <section length="10" outer_diameter="0.2032" inner_diameter="0.0714"/>
+    <stabilizer name="stab" blade_diameter="0.28" pinned="false" friction="0.3"/>
+    <section length="10" outer_diameter="0.2032" inner_diameter="0.0714"/>
+  </component>
+  <element id="rot" type="1"/> <element id="rotJ" type="I" inertance="5" p0="50"/> <bond from="rot" to="rotJ"/>
+  <connect from="rot" to="bha.spin"/>
+  <probe name="T" component="bha" output="stab.friction_torque"/>
+  <probe name="Ft" component="bha" output="stab.friction_force"/>
+  <simulation t_end="0.3"/>
+</model>)");
+  };
+  auto built = model(0.0);
+  auto& m = *built.model;
+  const ModelLayout layout(m);
+  std::vector<double> x(m.state_size(), 0.0), dx(m.state_size());
+  for (const double w : {10.0, 2.0, -1.0}) {
+    x[layout.state_index("bha.stab.wall", 0)] = c + d;
+    x[layout.state_index("rotJ")] = J * w;
+    m.derivatives(0.0, x.data(), dx.data());
+    const double Ft = mu * K * d * std::tanh(rb * w / vreg);
+    EXPECT_NEAR(dx[layout.state_index("rotJ")], -Ft * rb, 1e-9 * K * d) << "Omega " << w;
+    const auto o = outputs_at(m, 0.0, x.data());
+    EXPECT_NEAR(o[0], Ft * rb, 1e-9 * K * d) << "Omega " << w;
+    EXPECT_NEAR(o[1], -Ft, 1e-9 * K * d) << "Omega " << w;
+  }
+  // Mode 1 of the pinned-pinned 20 m collar is 1 at the stabilizer: 12 mm puts it 2 mm into the wall.
+  auto run = model(0.012);
+  std::vector<double> x0(run.model->state_size());
+  run.model->initial_state(x0.data());
+  const double E0 = run.model->stored_energy(0, x0.data());
+  double worst = 0;
+  const auto x_end = run_rk4(*run.model, 0.3, 30000, 10, [&](double t, const double* xs) {
+    worst = std::max(worst, std::fabs(run.model->energy_audit(t, xs).residual));
+  });
+  EXPECT_LT(x_end[ModelLayout(*run.model).state_index("rotJ")], 0.99 * J * 10.0) << "the rotor slows down";
+  EXPECT_GT(run.model->energy_audit(0.3, x_end.data()).dissipated, 0.0);
+  EXPECT_LT(worst, 1e-6 * E0);
+}
+
 // XML: a TopDrive + TorsionalRod string turning a RadialContact collar, and the error for a spin
 // port connected to a lateral one.
 TEST(SpinCoupling, XmlConnectsATorsionalRodToTheContactAndRefusesALateralPort) {
