@@ -350,6 +350,24 @@ std::vector<OutputInfo> AxialLateralCoupling::outputs() {
   };
 }
 
+FeAxialInput read_axial_options(const ComponentArgs& a,
+                                std::function<std::string(std::size_t plane, std::size_t n)> junction,
+                                std::string field) {
+  FeAxialInput in;
+  in.segments = static_cast<std::size_t>(a.get("axial_segments"));
+  in.modes = static_cast<std::size_t>(a.get("modes"));
+  in.planes = static_cast<std::size_t>(a.get("planes"));
+  in.damping_per_length = a.get("axial_damping_per_length");
+  if (const auto v = a.find("top_end")) in.top_spring = *v == 1.0;
+  if (const auto v = a.find("bottom_end")) in.bottom_spring = *v == 1.0;
+  in.end_prestress = a.get("end_prestress") == 1.0;
+  in.junction = std::move(junction);
+  in.field = std::move(field);
+  in.initial_mode = static_cast<std::size_t>(a.get("initial_mode"));
+  in.initial_amplitude = a.get("initial_amplitude");
+  return in;
+}
+
 FeAxial make_fe_axial_coupling(const std::string& owner, const SourceLocation& where, const FeAxialInput& in) {
   const fe::BeamModes& beam = *in.beam;
   const double L = beam.length(), h = L / static_cast<double>(in.segments);

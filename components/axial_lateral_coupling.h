@@ -146,4 +146,12 @@ struct FeAxial {
 };
 FeAxial make_fe_axial_coupling(const std::string& owner, const SourceLocation& where, const FeAxialInput& in);
 
+// The part of FeAxialInput every FE-mode beam reads the same way from its parameters: axial_segments,
+// modes, planes, axial_damping_per_length, top_end / bottom_end, end_prestress, initial_mode and
+// initial_amplitude, with the component's mode junctions and modal C-field. The caller adds the beam and
+// what its sections give: stiffness, mass, area, compression, breakpoints, point masses.
+FeAxialInput read_axial_options(const ComponentArgs& a,
+                                std::function<std::string(std::size_t plane, std::size_t n)> junction,
+                                std::string field);
+
 }  // namespace drillbond::components

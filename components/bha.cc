@@ -306,17 +306,15 @@ Bha::Bha(const ComponentArgs& a) : Component(a) {
   const BhaLayout* layout = &layout_;
   mud_drag_ = make_mud_drag_law(a, beam_, n_modes_, planes_,
                                 [layout](double s) { return layout->section_at(s).outer_diameter; });
-  if (const auto segments = static_cast<std::size_t>(a.get("axial_segments")); segments > 0) {
+  if (a.get("axial_segments") > 0) {
     for (const auto& p : points_)
       if (AxialLateralCoupling::is_port(p.name))
         fail("'" + p.name +
              "' names a point or stabilizer, but 'top' and 'bottom' are the axial ports with "
              "axial_segments > 0: rename it");
-    FeAxialInput in;
+    FeAxialInput in = read_axial_options(
+        a, [this](std::size_t pl, std::size_t n) { return mode_junction(pl, n); }, field_element());
     in.beam = &beam_;
-    in.modes = n_modes_;
-    in.planes = planes_;
-    in.segments = segments;
     in.axial_stiffness = [layout](double s) {
       const auto& sec = layout->section_at(s);
       return sec.youngs_modulus * sec.beam.area;
@@ -332,14 +330,6 @@ Bha::Bha(const ComponentArgs& a) : Component(a) {
       if (sec.connection_mass > 0) in.point_masses.emplace_back(sec.top(), sec.connection_mass);
     }
     for (const auto& m : layout_.masses) in.point_masses.emplace_back(m.position, m.mass);
-    in.damping_per_length = a.get("axial_damping_per_length");
-    if (const auto v = a.find("top_end")) in.top_spring = *v == 1.0;
-    if (const auto v = a.find("bottom_end")) in.bottom_spring = *v == 1.0;
-    in.end_prestress = a.get("end_prestress") == 1.0;
-    in.junction = [this](std::size_t pl, std::size_t n) { return mode_junction(pl, n); };
-    in.field = field_element();
-    in.initial_mode = initial_mode_;
-    in.initial_amplitude = eta0_;
     auto made = make_fe_axial_coupling(id(), where(), in);
     axial_.emplace(std::move(made.coupling));
     axial_geometric_ = std::move(made.geometric);
@@ -383,6 +373,12 @@ const Bha::Point* Bha::find_point(const std::string& name) const {
   for (const auto& p : points_)
     if (p.name == name) return &p;
   return nullptr;
+}
+
+std::optional<double> Bha::port_position(const std::string& port) const {
+  for (const auto& p : points_)
+    if (port == p.name + ".x" || port == p.name + ".y" || (planes_ == 1 && port == p.name)) return p.x;
+  return std::nullopt;
 }
 
 const BhaLayout::Stabilizer* Bha::find_stabilizer(const std::string& name) const {

@@ -79,6 +79,8 @@ class Bha final : public Component {
   void build(const BuildContext& ctx) override;
   std::shared_ptr<OutputFunction> output(const std::string& name) const override;
   std::optional<double> initial_displacement(const std::string& port, const BuildContext& ctx) const override;
+  // x of a point's port [m from the bit]: the position `drillbond static` gives a contact on it.
+  std::optional<double> port_position(const std::string& port) const override;
   std::vector<std::string> notes() const override;
   // The static solution in the inclined hole (bha_static, components/bha_analysis.h): one row per
   // support or contact (bit, each stabilizer, the top, each wall-contact region), for `drillbond static`.

@@ -203,7 +203,7 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
       throw ModelError(loc, w + ": 'top' and 'bottom' are the axial ports of a BHA with axial_segments > 0");
     points_.push_back({p.name, p.x});
   }
-  if (const auto segments = static_cast<std::size_t>(a.get("axial_segments")); segments > 0) {
+  if (a.get("axial_segments") > 0) {
     const double E = a.get("youngs_modulus"), rho = a.get("density");
     const auto area = [sections = sections_](double s) {
       double top = 0;
@@ -213,25 +213,15 @@ MultiSpanBha::MultiSpanBha(const ComponentArgs& a)
       }
       return sections.back().area;
     };
-    FeAxialInput in;
+    FeAxialInput in = read_axial_options(
+        a, [this](std::size_t pl, std::size_t n) { return mode_junction(pl, n); }, field_element());
     in.beam = &beam_;
-    in.modes = n_modes_;
-    in.planes = planes_;
-    in.segments = segments;
     in.axial_stiffness = [E, area](double s) { return E * area(s); };
     in.mass_per_length = [rho, area](double s) { return rho * area(s); };
     in.area = area;
     in.compression = [this](double s) { return -axial_force(s); };
     double top = 0;
     for (const auto& sec : sections_) in.breakpoints.push_back(top += sec.length);
-    in.damping_per_length = a.get("axial_damping_per_length");
-    if (const auto v = a.find("top_end")) in.top_spring = *v == 1.0;
-    if (const auto v = a.find("bottom_end")) in.bottom_spring = *v == 1.0;
-    in.end_prestress = a.get("end_prestress") == 1.0;
-    in.junction = [this](std::size_t pl, std::size_t n) { return mode_junction(pl, n); };
-    in.field = field_element();
-    in.initial_mode = initial_mode_;
-    in.initial_amplitude = eta0_;
     auto made = make_fe_axial_coupling(id(), where(), in);
     axial_.emplace(std::move(made.coupling));
     axial_geometric_ = std::move(made.geometric);
