@@ -23,6 +23,7 @@ int run_cli(int argc, char** argv) {
   add_sweep_commands(app, exit_code);
   add_bha_command(app, exit_code);
   add_static_command(app, exit_code);
+  add_upgrade_command(app, exit_code);
   install_signal_handlers();
   try {
     app.parse(argc, argv);

@@ -31,6 +31,7 @@ void add_inspect_commands(CLI::App& app, int& exit_code);  // equations, modes, 
 void add_sweep_commands(CLI::App& app, int& exit_code);    // sweep, merge
 void add_bha_command(CLI::App& app, int& exit_code);       // bha (app/bha_command.cc)
 void add_static_command(CLI::App& app, int& exit_code);    // static (app/static_command.cc)
+void add_upgrade_command(CLI::App& app, int& exit_code);   // upgrade (app/upgrade_command.cc)
 
 // "NAME=VALUE" pairs from --set, in order; VALUE may use the model's parameters and earlier --set
 // names. Throws CLI::ValidationError.

@@ -1,4 +1,4 @@
-drillbond_test(app_tests SOURCES app_test.cc mechanical_modes_test.cc mode_classification_test.cc time_window_test.cc static_test.cc bha_static_test.cc LIBS drillbond_app tinyxml2::tinyxml2)
+drillbond_test(app_tests SOURCES app_test.cc mechanical_modes_test.cc mode_classification_test.cc time_window_test.cc static_test.cc bha_static_test.cc upgrade_test.cc LIBS drillbond_app tinyxml2::tinyxml2)
 # The tests run the command-line tool itself (exit codes, files on disk).
 add_dependencies(app_tests drillbond)
 drillbond_test(sweep_reuse_tests SOURCES sweep_reuse_test.cc LIBS drillbond_app)
