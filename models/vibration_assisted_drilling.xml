@@ -3,7 +3,7 @@
      the tool. Axial chain from the rig floor down: hoisting system (drill line + derrick spring) ->
      2000 m of 5 in drill pipe -> 120 m of 8 in drill collars -> shock sub -> sub housing -> vibration
      tool (agitator, pressure pulse x pump-open area) -> 28 m of BHA collars -> bit-rock law (tricone,
-     3 lobes). The 28 m BHA is one MultiSpanBha (near-bit stabilizer at 1 m, string stabilizer at 10 m,
+     3 lobes). The 28 m BHA is one Bha tool list (near-bit stabilizer at 1 m, string stabilizer at 10 m,
      top of the modelled collars pinned at 28 m) in two planes with axial DOFs: its axial force sets the
      lateral geometric stiffness at every instant and its lateral deflection shortens it (the
      axial-lateral coupling; end_prestress holds the static compression so the parts around it work
@@ -85,11 +85,23 @@
   <connect from="tool.bottom" to="bha.top"/>
   <connect from="bha.bottom" to="bit.bit"/>
 
-  <component id="bha" type="MultiSpanBha" section1_length="L_bha" section1_outer_diameter="OD_dc"
-             section1_inner_diameter="ID_dc" youngs_modulus="E" density="rho" mud_density="mud_density"
-             stabilizer1_position="1" stabilizer2_position="10" bit_condition="0" top_condition="0" wob="WOB"
-             elements_per_span="20" modes="NM" damping_ratio="0.01" mud_viscous_drag="10" drag_coefficient="1"
-             planes="2" axial_segments="6" axial_damping_per_length="20" end_prestress="1">
+  <!-- The BHA as a tool list from the bit up: 28 m of the 8 in collar with the near-bit stabilizer at 1 m and
+       the string stabilizer at 10 m (ideal pins), bit and top pinned; two lateral planes, axial DOFs (6
+       segments holding the static compression themselves: end_prestress), mud drag; the three span contact
+       points. Meshed with 0.25 m elements (4 on the 1 m span). -->
+  <component id="bha" type="Bha" wob="WOB" mud_density="mud_density" hole_diameter="D_hole" planes="2" modes="NM"
+             damping_ratio="0.01" element_length="0.25" mud_viscous_drag="10" drag_coefficient="1"
+             axial_segments="6" axial_damping_per_length="20" end_prestress="1">
+    <bit diameter="D_hole" condition="pinned"/>
+    <section name="near_bit_collar" length="1" outer_diameter="OD_dc" inner_diameter="ID_dc" youngs_modulus="E"
+             density="rho"/>
+    <stabilizer name="near_bit"/>
+    <section name="span2_collars" length="9" outer_diameter="OD_dc" inner_diameter="ID_dc" youngs_modulus="E"
+             density="rho"/>
+    <stabilizer name="string"/>
+    <section name="span3_collars" length="L_bha - 10" outer_diameter="OD_dc" inner_diameter="ID_dc"
+             youngs_modulus="E" density="rho"/>
+    <top condition="pinned"/>
     <point name="s1" x="0.5"/>
     <point name="s2" x="5.5"/>
     <point name="s3" x="19"/>

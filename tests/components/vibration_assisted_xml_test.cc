@@ -25,9 +25,10 @@ std::string wob_model(const std::string& bit_wob, const std::string& bha_wob) {
   <component id="bit" type="BitRock" wob=")" +
          bit_wob + R"(" rock_stiffness="1e9"/>
   <connect from="rod.bottom" to="bit.bit"/>
-  <component id="bha" type="MultiSpanBha" section1_length="20" section1_outer_diameter="0.2" modes="2"
-             planes="1" wob=")" +
-         bha_wob + R"(" include_weight="0"/>
+  <component id="bha" type="Bha" modes="2" planes="1" wob=")" +
+         bha_wob + R"(" include_weight="0">
+    <section length="20" outer_diameter="0.2"/>
+  </component>
   <simulation t_end="0.1" dt_out="0.01"/>
 </model>)";
 }
