@@ -17,7 +17,7 @@ M=models/vibration_assisted_drilling.xml
 R=results/vibration_assisted_drilling
 SWEEP=(--metric "F_bit_rms=rms(F_bit)" --metric "F_bit_max=max(F_bit)" --metric "F_bit_min=min(F_bit)"
        --metric "F_above_sub=max_abs(F_above_sub)" --metric "u_above_sub=rms(u_above_sub)"
-       --metric "u_rig=rms(u_rig)" --metric "r3_max=max(r3)" --metric "Fc3_max=max(Fc3)")
+       --metric "u_rig=rms(u_rig)" --metric "r2_max=max(r2)" --metric "r3_max=max(r3)" --metric "Fc3_max=max(Fc3)")
 
 # 1. Both cases, 10 s: results, metrics (t >= 5 s), the figures.
 $B simulate $M -o $R -q
