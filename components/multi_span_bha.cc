@@ -533,7 +533,8 @@ ComponentInfo MultiSpanBha::info() {
   ComponentInfo info;
   info.type = "MultiSpanBha";
   info.summary =
-      "BHA of up to 4 tubular sections over up to 4 stabilizers (pinned), lateral motion in 1 or 2 planes, under the "
+      "Legacy numbered form of Bha ('drillbond upgrade' rewrites it as a Bha list): BHA of up to 4 tubular sections "
+      "over up to 4 stabilizers (pinned), lateral motion in 1 or 2 planes, under the "
       "effective axial force -WOB + buoyed weight; N modes from a Hermite beam FE eigen-analysis. Points add ports "
       "'<point>.x', '<point>.y' (x = distance from the bit).";
   info.accepts_points = true;
