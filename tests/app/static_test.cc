@@ -97,7 +97,7 @@ TEST(StaticProfile, HookLoadIsBuoyedWeightMinusWobAndTheNeutralPointSitsWobOverU
 
 // The study's string (models/vibration_assisted_drilling.xml) from the rig floor down: 2000 m of 5 in x
 // 4.276 in pipe, 120 m of 8 in x 2-13/16 in collars, the sub, its 3 m housing, the tool, and the 28 m BHA of
-// the same collar (a MultiSpanBha with axial DOFs) on the bit. Hook load = buoyed weight of all of it - WOB,
+// the same collar (a Bha list with axial DOFs) on the bit. Hook load = buoyed weight of all of it - WOB,
 // with the mud the model declares; the BHA is the bottom 28 m of the profile.
 TEST(StaticProfile, StudyHookLoadCountsTheBhaBelowTheToolAsPartOfTheString) {
   auto built = xml::load_file(std::string(DRILLBOND_SOURCE_DIR) + "/models/vibration_assisted_drilling.xml");
