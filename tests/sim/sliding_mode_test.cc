@@ -3,12 +3,14 @@
 // Filippov condition fails. Every integrator backend.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "compiler/compiled_model.h"
 #include "sim/integrator.h"
+#include "sim/sliding_mode.h"
 #include "xml/model_file.h"
 
 namespace drillbond {
@@ -138,6 +140,109 @@ TEST(SlidingModeRuns, ForcedSideBelongsToOneRun) {
   built.model->derivatives(0.0, x.data(), f.data());
   EXPECT_DOUBLE_EQ(f[0], 2.0);
   EXPECT_EQ(other.event_name(0), "S: C1.state >= 1");
+}
+
+TEST_P(SlidingModeTest, CoupledRelaySlidesOnTheIntersectionOfTwoSurfaces) {
+  // x' = -sign(x) - sign(y)/2, y' = -sign(y) + sign(x)/2 from (1, 1/2): both fall until x = 0 at
+  // t = 2/3 (y = 1/6); then x slides on x = 0 with the equivalent control sign(x) -> -1/2, so
+  // y' = -5/4 and y reaches 0 at t = 4/5; from there the four fields around the origin all point
+  // into it and the state rests at (0, 0) (the intersection of both surfaces).
+  const std::string model = R"M(<model name="relay2">
+  <element id="S1" type="Sf" value="-sign(C1.state) - 0.5*sign(C2.state)"/>
+  <element id="S2" type="Sf" value="-sign(C2.state) + 0.5*sign(C1.state)"/>
+  <element id="C1" type="C" compliance="1" q0="1"/>
+  <element id="C2" type="C" compliance="1" q0="0.5"/>
+  <element id="j1" type="1"/> <element id="j2" type="1"/>
+  <bond from="S1" to="j1"/> <bond from="j1" to="C1"/> <bond from="S2" to="j2"/> <bond from="j2" to="C2"/>
+  <probe name="x" element="C1" quantity="state"/> <probe name="y" element="C2" quantity="state"/>
+</model>)M";
+  auto built = xml::load_string(model);
+  IntegratorSettings s;
+  s.method = GetParam();
+  s.t_end = 10.0;
+  s.dt_out = 0.01;
+  s.accuracy = 1e-7;
+  std::vector<double> y(2);
+  double worst = 0;
+  RunOutcome out = integrate(*built.model, s, [&](double t, const double* x) {
+    built.model->sample_outputs(t, x, y.data());
+    const double ex = t < 2.0 / 3 ? 1 - 1.5 * t : 0.0;
+    const double ey = t < 2.0 / 3 ? 0.5 - 0.5 * t : (t < 0.8 ? 1.0 / 6 - 1.25 * (t - 2.0 / 3) : 0.0);
+    worst = std::max({worst, std::fabs(y[0] - ex), std::fabs(y[1] - ey)});
+    return true;
+  });
+  ASSERT_EQ(out.reason, StopReason::Completed) << out.message;
+  EXPECT_LT(worst, 1e-5);
+  // Treating one surface at a time (the other as written, flipping with its sign) chattered here. The
+  // report names each surface by its first switch in the compiled order (S2 before S1 here).
+  EXPECT_LT(out.stats.steps, 500) << GetParam();
+  ASSERT_GE(out.stats.sliding.size(), 2u);
+  EXPECT_EQ(out.stats.sliding.front().surface, "S2: sign(C1.state)");
+  EXPECT_NEAR(out.stats.sliding.front().t_begin, 2.0 / 3, 0.011);
+  EXPECT_EQ(out.stats.sliding.back().surface, "S2: sign(C2.state) and S2: sign(C1.state)");
+  EXPECT_NEAR(out.stats.sliding.back().t_begin, 0.8, 0.011);
+  EXPECT_DOUBLE_EQ(out.stats.sliding.back().t_end, 10.0);
+}
+
+TEST_P(SlidingModeTest, TwoCoulombMassesOnASpringStickTogether) {
+  // Masses 1 and 1 at v = 1 on a relaxed spring k = 1; a force 1/2 and friction sign(v1) on the
+  // first, friction sign(v2)/2 on the second: both decelerate at 1/2, the spring stays relaxed, and
+  // at t = 2 both stop 1 from the start and stick (net force 1/2 < 1 and 0 < 1/2): the state reaches
+  // and stays on the intersection of the two stick surfaces v1 = 0 and v2 = 0.
+  const std::string model = R"M(<model name="two_stiction">
+  <element id="F" type="Se" value="0.5"/>
+  <element id="Ff1" type="Se" value="-sign(m1.state)"/>
+  <element id="Ff2" type="Se" value="-0.5*sign(m2.state)"/>
+  <element id="m1" type="I" inertance="1" p0="1"/> <element id="m2" type="I" inertance="1" p0="1"/>
+  <element id="x1" type="C" compliance="1e300"/> <element id="x2" type="C" compliance="1e300"/>
+  <element id="k" type="C" compliance="1"/>
+  <element id="j1" type="1"/> <element id="j2" type="1"/> <element id="s" type="0"/>
+  <bond from="F" to="j1"/> <bond from="Ff1" to="j1"/> <bond from="j1" to="m1"/> <bond from="j1" to="x1"/>
+  <bond from="Ff2" to="j2"/> <bond from="j2" to="m2"/> <bond from="j2" to="x2"/>
+  <bond from="j1" to="s"/> <bond from="s" to="j2"/> <bond from="s" to="k"/>
+  <probe name="v1" element="m1" quantity="flow"/> <probe name="v2" element="m2" quantity="flow"/>
+  <probe name="x1" element="x1" quantity="state"/> <probe name="x2" element="x2" quantity="state"/>
+</model>)M";
+  auto built = xml::load_string(model);
+  IntegratorSettings s;
+  s.method = GetParam();
+  s.t_end = 20.0;
+  s.dt_out = 0.5;
+  s.accuracy = 1e-7;
+  std::vector<double> y(4);
+  RunOutcome out = integrate(*built.model, s, [&](double t, const double* x) {
+    built.model->sample_outputs(t, x, y.data());
+    const double v = t < 2 ? 1 - t / 2 : 0.0, pos = t < 2 ? t - t * t / 4 : 1.0;
+    EXPECT_NEAR(y[0], v, 1e-5) << "t = " << t;
+    EXPECT_NEAR(y[1], v, 1e-5) << "t = " << t;
+    EXPECT_NEAR(y[2], pos, 1e-5) << "t = " << t;
+    EXPECT_NEAR(y[3], pos, 1e-5) << "t = " << t;
+    return true;
+  });
+  ASSERT_EQ(out.reason, StopReason::Completed) << out.message;
+  EXPECT_LT(out.stats.steps, 500) << GetParam();
+  ASSERT_GE(out.stats.sliding.size(), 1u);
+  EXPECT_EQ(out.stats.sliding.back().surface, "Ff2: sign(m2.state) and Ff1: sign(m1.state)");
+  EXPECT_DOUBLE_EQ(out.stats.sliding.back().t_begin, 2.0);
+}
+
+TEST(IntersectionWeights, AffineFieldGivesTheEquivalentControl) {
+  // g1' = -s1 - s2/2 + 0.2, g2' = -s2 + s1/2 - 0.1 with s = 2a - 1 at the corners: affine in (s1, s2),
+  // so the bilinear weights are Utkin's equivalent control, the solution of the 2x2 linear system
+  // -s1 - s2/2 = -0.2, s1/2 - s2 = 0.1: s1 = 0.2, s2 = 0.
+  double r1[4], r2[4];
+  const int sides[4][2] = {{-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+  for (int c = 0; c < 4; ++c) {
+    r1[c] = -sides[c][0] - 0.5 * sides[c][1] + 0.2;
+    r2[c] = -sides[c][1] + 0.5 * sides[c][0] - 0.1;
+  }
+  double a1 = 0, a2 = 0;
+  ASSERT_TRUE(sim_detail::intersection_weights(r1, r2, 0.0, 0.0, a1, a2));
+  EXPECT_NEAR(2 * a1 - 1, 0.2, 1e-12);
+  EXPECT_NEAR(2 * a2 - 1, 0.0, 1e-12);
+  // A field that crosses g2 = 0 (g2' < 0 on both sides) does not slide on the intersection.
+  for (int c = 0; c < 4; ++c) r2[c] = -2.0 + 0.5 * sides[c][0];
+  EXPECT_FALSE(sim_detail::intersection_weights(r1, r2, 0.0, 0.0, a1, a2));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SlidingModeTest, ::testing::Values("dopri5", "cvode-bdf"));
