@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "numerics/cancellation.h"
 #include "numerics/eigenvalues.h"
@@ -38,6 +39,36 @@ void check_dense_size(const OdeSystem& system, std::size_t n) {
                           " of them: lower its segments, modes or elements_per_span");
 }
 
+// Holds every discontinuous switch (sign, step, a relation: OdeSystem::event_forceable) on the side the
+// state is on, g = 0 counting as the g > 0 side, while the Jacobian is differenced: a jump then adds
+// nothing to the quotient and the derivative of sign(x) at x = 0 is taken as 0, as in a regularised
+// sign whose layer is thinner than any perturbation. Without it a central difference across sign(w) at
+// w = 0 is a damper of 2 T_jump / 2h (7e13 N m s/rad for the stick-slip bit at rest) that sets the
+// mode thresholds' scale. Kinks (abs, min, max) are differenced as they are: the mean of both slopes.
+class HeldSwitches {
+ public:
+  HeldSwitches(OdeSystem& system, double t, const double* x) : system_(system) {
+    const std::size_t m = system.event_count();
+    if (m == 0) return;
+    std::vector<double> g(m);
+    system.event_functions(t, x, g.data());
+    for (std::size_t k = 0; k < m; ++k) {
+      if (!system.event_forceable(k)) continue;
+      system.force_event_side(k, g[k] < 0 ? -1 : +1);
+      held_.push_back(k);
+    }
+  }
+  ~HeldSwitches() {
+    for (std::size_t k : held_) system_.force_event_side(k, 0);
+  }
+  HeldSwitches(const HeldSwitches&) = delete;
+  HeldSwitches& operator=(const HeldSwitches&) = delete;
+
+ private:
+  OdeSystem& system_;
+  std::vector<std::size_t> held_;
+};
+
 }  // namespace
 
 Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
@@ -51,6 +82,7 @@ Linearization linearize(OdeSystem& system, double t, const Eigen::VectorXd& x) {
   Linearization lin;
   lin.analytic = n > 0 && system.analytic_jacobian(t, x.data(), J.data());
   if (!lin.analytic && n > 0) {
+    const HeldSwitches held(system, t, x.data());
     Eigen::VectorXd xp = x, fp(n), fm(n);
     const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
     for (std::size_t j = 0; j < n; ++j) {
