@@ -2,6 +2,7 @@
 
 #include <muParser.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <unordered_map>
 
 #include "graph/switching.h"
+#include "numerics/state_history.h"
 
 namespace drillbond {
 
@@ -67,6 +69,75 @@ double* collect_variable(const char* name, void* user) {
   return &c->storage.back();
 }
 
+// One delay(S, tau) call of an expression: the state it reads and its constant delay.
+struct DelayCall {
+  std::string state;
+  double tau = 0;
+  std::string variable;  // "__delay<k>": what the call is replaced by in the parsed expression
+};
+
+bool is_name_char(char c) { return c != '\0' && std::strchr(kNameChars, c) != nullptr; }
+
+// Replaces every delay(S, tau) of `expression` by a variable __delay<k> and lists the calls. S must be a
+// name (a state: inputs, t and parameters are refused); tau a constant expression of parameters, >= 0.
+// Throws std::invalid_argument naming the call.
+std::string rewrite_delays(const std::string& expression, const std::map<std::string, double>& parameters,
+                           const std::vector<std::string>& input_names, std::vector<DelayCall>& calls) {
+  static const std::string kName = "delay";
+  std::string out;
+  std::size_t pos = 0;
+  for (;;) {
+    std::size_t at = expression.find(kName, pos);
+    while (at != std::string::npos && at > 0 && is_name_char(expression[at - 1])) at = expression.find(kName, at + 1);
+    if (at == std::string::npos) break;
+    std::size_t p = at + kName.size();
+    while (p < expression.size() && std::isspace(static_cast<unsigned char>(expression[p]))) ++p;
+    if (p >= expression.size() || expression[p] != '(') {  // a longer name that starts with "delay"
+      out += expression.substr(pos, p - pos);
+      pos = p;
+      continue;
+    }
+    // The arguments up to the matching ')'.
+    int depth = 0;
+    std::size_t close = p, comma = std::string::npos;
+    for (; close < expression.size(); ++close) {
+      const char c = expression[close];
+      if (c == '(') ++depth;
+      if (c == ')' && --depth == 0) break;
+      if (c == ',' && depth == 1 && comma == std::string::npos) comma = close;
+    }
+    const std::string call = expression.substr(at, close < expression.size() ? close - at + 1 : std::string::npos);
+    if (close >= expression.size() || comma == std::string::npos)
+      throw std::invalid_argument("\"" + call + "\": write delay(state, tau), e.g. delay(C1.state, 0.5)");
+    auto trim = [](std::string v) {
+      const auto a = v.find_first_not_of(" \t\n"), b = v.find_last_not_of(" \t\n");
+      return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+    };
+    DelayCall d;
+    d.state = trim(expression.substr(p + 1, comma - p - 1));
+    const std::string tau_text = trim(expression.substr(comma + 1, close - comma - 1));
+    bool name = !d.state.empty() && !std::isdigit(static_cast<unsigned char>(d.state[0]));
+    for (char c : d.state) name = name && is_name_char(c);
+    const bool input = std::find(input_names.begin(), input_names.end(), d.state) != input_names.end();
+    if (!name || input || d.state == "t" || parameters.count(d.state))
+      throw std::invalid_argument("in \"" + call + "\": '" + d.state +
+                                  "' is not a state; delay() reads a state's past (a name like C1.state)");
+    try {
+      d.tau = evaluate_constant_expression(tau_text, parameters);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("in \"" + call +
+                                  "\": the delay must be a constant (numbers and parameters): " + e.what());
+    }
+    if (!(d.tau >= 0))
+      throw std::invalid_argument("in \"" + call + "\": the delay tau = " + format_number(d.tau) + " is negative");
+    d.variable = "__delay" + std::to_string(calls.size());
+    out += expression.substr(pos, at - pos) + d.variable;
+    calls.push_back(d);
+    pos = close + 1;
+  }
+  return calls.empty() ? expression : out + expression.substr(pos);
+}
+
 }  // namespace
 
 std::string format_number(double v, int precision) {
@@ -119,11 +190,22 @@ struct ExpressionLaw::Impl {
   std::vector<ExpressionSwitch> switches;
   std::deque<double> force;  // one per switch, stable addresses for muParser
   std::vector<std::unique_ptr<mu::Parser>> switch_parsers;
+  // delay(S, tau) calls: the parser variable each writes, and S's position among the free names.
+  std::vector<DelayCall> delays;
+  std::vector<double*> delay_slots;
+  std::vector<std::size_t> delay_free_index;
   void set_inputs(const double* in, const LawContext& ctx, const std::vector<std::size_t>& refs) {
     for (std::size_t i = 0; i < input_slots.size(); ++i)
       if (input_slots[i]) *input_slots[i] = in[i];
     if (time_slot) *time_slot = ctx.t;
-    for (std::size_t k = 0; k < refs.size(); ++k) *state_slots[k] = ctx.x[refs[k]];
+    for (std::size_t k = 0; k < refs.size(); ++k)
+      if (state_slots[k]) *state_slots[k] = ctx.x[refs[k]];
+    if (refs.empty()) return;  // unbound: only a constant evaluation, which delay() is not part of
+    for (std::size_t k = 0; k < delays.size(); ++k) {
+      const std::size_t i = refs[delay_free_index[k]];
+      const bool past = ctx.history && !ctx.history->empty() && delays[k].tau > 0;
+      *delay_slots[k] = past ? ctx.history->value(i, ctx.t - delays[k].tau) : ctx.x[i];
+    }
   }
 };
 
@@ -135,19 +217,28 @@ ExpressionLaw::ExpressionLaw(std::string expression, std::vector<std::string> in
       input_names_(std::move(input_names)),
       parameters_(parameters) {
   auto& p = impl_->parser;
+  auto& delays = impl_->delays;
+  parsed_ = rewrite_delays(expression_, parameters, input_names_, delays);
   try {
     configure(p);
     for (const auto& [name, value] : parameters) p.DefineConst(name, value);
     p.SetVarFactory(collect_variable, &impl_->collector);
-    p.SetExpr(expression_);
+    p.SetExpr(parsed_);
     p.Eval();  // parses, creating variables through the factory
   } catch (const mu::Parser::exception_type& e) {
     throw std::invalid_argument("in expression \"" + expression_ + "\": " + e.GetMsg());
   }
   const auto& names = impl_->collector.names;
   impl_->input_slots.assign(input_names_.size(), nullptr);
+  impl_->delay_slots.assign(delays.size(), nullptr);
   for (std::size_t k = 0; k < names.size(); ++k) {
     double* slot = &impl_->collector.storage[k];
+    const auto delay =
+        std::find_if(delays.begin(), delays.end(), [&](const DelayCall& d) { return d.variable == names[k]; });
+    if (delay != delays.end()) {
+      impl_->delay_slots[static_cast<std::size_t>(delay - delays.begin())] = slot;
+      continue;
+    }
     bool matched = false;
     for (std::size_t i = 0; i < input_names_.size(); ++i) {
       if (names[k] == input_names_[i]) {
@@ -164,6 +255,16 @@ ExpressionLaw::ExpressionLaw(std::string expression, std::vector<std::string> in
     free_names_.push_back(names[k]);
     impl_->state_slots.push_back(slot);
   }
+  // The delayed states are resolved with the others; a name read only through delay() has no slot.
+  for (const auto& d : delays) {
+    auto it = std::find(free_names_.begin(), free_names_.end(), d.state);
+    if (it == free_names_.end()) {
+      free_names_.push_back(d.state);
+      impl_->state_slots.push_back(nullptr);
+      it = free_names_.end() - 1;
+    }
+    impl_->delay_free_index.push_back(static_cast<std::size_t>(it - free_names_.begin()));
+  }
   int n_results = 0;
   p.Eval(n_results);
   if (n_results < 1) throw std::invalid_argument("expression \"" + expression_ + "\" yields no value");
@@ -174,7 +275,7 @@ ExpressionLaw::ExpressionLaw(std::string expression, std::vector<std::string> in
 // rewritten expression (identical to the original while no switch is forced), one parser per switch
 // evaluates g_k. Anything the switch parsers cannot read leaves the law without switches.
 void ExpressionLaw::install_switches(const std::map<std::string, double>& parameters) {
-  auto found = find_switches(expression_);
+  auto found = find_switches(parsed_);
   if (found.switches.empty()) return;
   auto& im = *impl_;
   try {
@@ -200,13 +301,26 @@ void ExpressionLaw::install_switches(const std::map<std::string, double>& parame
     im.switch_parsers = std::move(parsers);
     im.switches = std::move(found.switches);
   } catch (const mu::Parser::exception_type&) {
-    im.parser.SetExpr(expression_);
+    im.parser.SetExpr(parsed_);
     im.switch_parsers.clear();
     im.switches.clear();
   }
 }
 
 std::size_t ExpressionLaw::event_count() const { return impl_->switches.size(); }
+
+double ExpressionLaw::history_span() const {
+  double span = 0;
+  for (const auto& d : impl_->delays) span = std::max(span, d.tau);
+  return span;
+}
+
+double ExpressionLaw::min_delay() const {
+  double shortest = 0;
+  for (const auto& d : impl_->delays)
+    if (d.tau > 0) shortest = shortest > 0 ? std::min(shortest, d.tau) : d.tau;
+  return shortest;
+}
 
 void ExpressionLaw::event_functions(const double* in, double* g, const LawContext& ctx) const {
   impl_->set_inputs(in, ctx, state_refs_);
@@ -241,6 +355,15 @@ std::unique_ptr<ExpressionLaw> ExpressionLaw::bound_copy(const StateResolver& st
   law->state_refs_.clear();
   for (const auto& name : free_names_) {
     auto idx = states.find_state(name);
+    const bool delayed =
+        std::any_of(impl_->delays.begin(), impl_->delays.end(), [&](const DelayCall& d) { return d.state == name; });
+    if (!idx && delayed) {
+      std::string known;
+      for (const auto& s : states.state_names()) known += (known.empty() ? "" : ", ") + s;
+      throw std::invalid_argument(
+          "delay() of '" + name + "' in expression \"" + expression_ +
+          "\": not a state; delay() reads a state's past (states: " + (known.empty() ? "none" : known) + ")");
+    }
     if (!idx) {
       std::string known;
       for (const auto& s : states.state_names()) known += (known.empty() ? "" : ", ") + s;

@@ -127,7 +127,9 @@ class ConstantLaw final : public Law {
 
 // A law written by the user as a muParser expression of its inputs, of time `t`, of named states
 // ("C1.state") and of model parameters (bound as constants). Functions beyond muParser's own:
-// sign(x), pos(x) = max(x, 0), step(x) = x > 0 ? 1 : 0, clamp(x, lo, hi).
+// sign(x), pos(x) = max(x, 0), step(x) = x > 0 ? 1 : 0, clamp(x, lo, hi), and delay(S, tau): state S
+// at t - tau (tau >= 0 a constant expression of parameters), read from the run's state history (the
+// initial value before the start; the current value outside a run).
 // evaluate() writes the parser's variables: one law object serves one thread; a compiled program
 // gives each run its own copy (make_run_copy).
 class ExpressionLaw final : public Law {
@@ -147,6 +149,8 @@ class ExpressionLaw final : public Law {
   std::unique_ptr<ExpressionLaw> bound_copy(const StateResolver& states) const;
   bool depends_on_time() const override { return uses_time_; }
   bool depends_on_state() const override { return !free_names_.empty(); }
+  double history_span() const override;
+  double min_delay() const override;
   // Relations, sign/step (forceable) and abs/pos/min/max/clamp kinks are event functions (graph/switching.h).
   std::size_t event_count() const override;
   void event_functions(const double* in, double* g, const LawContext& ctx) const override;
@@ -156,13 +160,15 @@ class ExpressionLaw final : public Law {
   std::string describe(const std::vector<std::string>& input_names) const override;
   const std::string& expression() const { return expression_; }
 
-  // Names the expression uses that are neither inputs, `t`, nor parameters: to be resolved as states.
+  // Names the expression uses that are neither inputs, `t`, nor parameters: to be resolved as states
+  // (the states named in delay() included).
   const std::vector<std::string>& free_names() const { return free_names_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string expression_;
+  std::string parsed_;  // expression_ with each delay() call replaced by its variable
   std::vector<std::string> input_names_;
   std::map<std::string, double> parameters_;
   std::vector<std::string> free_names_;

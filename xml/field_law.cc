@@ -1,5 +1,7 @@
 #include "xml/field_law.h"
 
+#include <algorithm>
+
 namespace drillbond::xml {
 
 FieldExpressionLaw::FieldExpressionLaw(const std::vector<std::string>& expressions, const std::string& prefix,
@@ -40,6 +42,19 @@ bool FieldExpressionLaw::depends_on_state() const {
   for (const auto& p : parts_)
     if (p->depends_on_state()) return true;
   return false;
+}
+
+double FieldExpressionLaw::history_span() const {
+  double span = 0;
+  for (const auto& p : parts_) span = std::max(span, p->history_span());
+  return span;
+}
+
+double FieldExpressionLaw::min_delay() const {
+  double shortest = 0;
+  for (const auto& p : parts_)
+    if (const double d = p->min_delay(); d > 0) shortest = shortest > 0 ? std::min(shortest, d) : d;
+  return shortest;
 }
 
 std::string FieldExpressionLaw::describe(const std::vector<std::string>& input_names) const {

@@ -17,6 +17,9 @@ class FieldExpressionLaw final : public Law {
   std::shared_ptr<Law> make_run_copy() const override;
   bool depends_on_time() const override;
   bool depends_on_state() const override;
+  // The parts' delay() calls (graph/law.h).
+  double history_span() const override;
+  double min_delay() const override;
   std::string describe(const std::vector<std::string>& input_names) const override;
 
  private:

@@ -154,9 +154,10 @@ std::vector<std::string> split_list(const std::string& s, char sep) {
 // p1.., f1..), time t, the constants and the functions. A parameter of that name would be bound
 // as a constant in its place and silently change the law.
 std::string reserved_meaning(const std::string& name) {
-  static const std::set<std::string> functions = {
-      "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "log2", "log10",
-      "log", "ln",  "exp", "sqrt", "sign", "rint", "abs",  "min",  "max",  "sum",   "avg",   "pos",   "step", "clamp"};
+  static const std::set<std::string> functions = {"sin",  "cos",   "tan",   "asin",  "acos", "atan",  "sinh", "cosh",
+                                                  "tanh", "asinh", "acosh", "atanh", "log2", "log10", "log",  "ln",
+                                                  "exp",  "sqrt",  "sign",  "rint",  "abs",  "min",   "max",  "sum",
+                                                  "avg",  "pos",   "step",  "clamp", "delay"};
   if (name == "t") return "the time in laws and sources";
   if (name == "q" || name == "p") return "the state input of a C or I law";
   if (name == "f" || name == "e") return "the flow / effort input of an R law";
