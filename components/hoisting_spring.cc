@@ -32,6 +32,7 @@ HoistingSpring::HoistingSpring(const ComponentArgs& args) : Component(args) {
   c_ = args.get("damping");
   m_ = args.get("mass");
   u0_ = args.get("initial_displacement");
+  feed_ = args.get("feed_rate");
 }
 
 PortRef HoistingSpring::port(const std::string& port) const {
@@ -49,13 +50,24 @@ void HoistingSpring::build(const BuildContext& ctx) {
   BondGraph& g = ctx.graph();
   const auto& w = where();
   g.add_element(make_element(port_junction(), ElementKind::One, id(), w));
+  // Spring and damper deflect at the hook velocity, or at v - V when the ground end is lowered at V.
+  std::string deflection = port_junction();
+  if (feed_ != 0.0) {
+    deflection = spring_junction();
+    g.add_element(make_element(feed_junction(), ElementKind::Zero, id(), w));
+    g.add_element(make_element(spring_junction(), ElementKind::One, id(), w));
+    g.add_element(make_element(feed_source(), ElementKind::Sf, id(), w, std::make_shared<ConstantLaw>(-feed_)));
+    g.add_bond(port_junction(), feed_junction(), w);
+    g.add_bond(feed_source(), feed_junction(), w);
+    g.add_bond(feed_junction(), spring_junction(), w);
+  }
   Element spring = make_element(spring_element(), ElementKind::C, id(), w, std::make_shared<LinearLaw>(k_));
   spring.initial_state = {u0_};
   g.add_element(std::move(spring));
-  g.add_bond(port_junction(), spring_element(), w);
+  g.add_bond(deflection, spring_element(), w);
   if (c_ > 0.0) {
     g.add_element(make_element(damper_element(), ElementKind::R, id(), w, std::make_shared<LinearLaw>(c_)));
-    g.add_bond(port_junction(), damper_element(), w);
+    g.add_bond(deflection, damper_element(), w);
   }
   if (m_ > 0.0) {
     Element mass = make_element(mass_element(), ElementKind::I, id(), w, std::make_shared<LinearLaw>(1.0 / m_, true));
@@ -75,8 +87,11 @@ std::shared_ptr<OutputFunction> HoistingSpring::output(const std::string& name) 
   }
   if (name == "displacement")
     return std::make_shared<LinearStateOutput>(std::vector<std::string>{spring_element()}, std::vector<double>{1.0});
-  if (name == "velocity")
+  if (name == "velocity") {
+    // The feed junction's first bond comes from the hook.
+    if (feed_ != 0.0) return std::make_shared<BondVariableOutput>(feed_junction(), BondVariableOutput::Which::Flow);
     return std::make_shared<BondVariableOutput>(spring_element(), BondVariableOutput::Which::Flow);
+  }
   unknown_output(name, {"hook_load_variation", "displacement", "velocity"});
 }
 
@@ -100,6 +115,10 @@ ComponentInfo HoistingSpring::info() {
        false, false},
       {"initial_displacement", "m", "hook displacement at t = 0 (downward positive, from static equilibrium)", 0.0,
        -1e300, 1e300, false, false},
+      {"feed_rate", "m/s",
+       "rate V at which the ground end of the spring is lowered (the driller feeding the string while drilling; 0 = "
+       "fixed); spring and damper then act on the deflection u - V t",
+       0.0, -1e300, 1e300, false, false},
   };
   info.ports = {
       {"port", PortDomain::Axial, PortEnd::ByParameters,
@@ -110,7 +129,7 @@ ComponentInfo HoistingSpring::info() {
   };
   info.outputs = {
       {"hook_load_variation", "N", "k*u + c*u': change of the hook load (tension) from its static value"},
-      {"displacement", "m", "hook displacement u, downward positive"},
+      {"displacement", "m", "hook displacement u, downward positive (with a feed rate V: the deflection u - V t)"},
       {"velocity", "m/s", "hook velocity u', downward positive"},
   };
   info.example = {{{"stiffness", 5e7}, {"damping", 1e5}}, {}};

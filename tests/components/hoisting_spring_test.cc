@@ -72,6 +72,32 @@ TEST(HoistingSpring, StaticDeflectionAndEigenvaluesWithMass) {
   EXPECT_NEAR(l.imag(), wn * std::sqrt(0.75), 1e-9 * wn);
 }
 
+// The ground end lowered at V (feed_rate) over a block mass M at rest: the deflection e = u - V t obeys
+// M e'' + c e' + k e = 0 with e(0) = 0, e'(0) = -V, so e = -V/w_d exp(-zeta w_n t) sin(w_d t) and the
+// hook velocity v = V + e' tends to the feed rate; the hook load variation is k e + c e'.
+TEST(HoistingSpring, FeedRateLowersTheGroundEnd) {
+  const double k = 1e6, c = 2e4, M = 1e3, V = 0.01;
+  const double wn = std::sqrt(k / M), zeta = c / (2 * std::sqrt(k * M)), wd = wn * std::sqrt(1 - zeta * zeta);
+  Assembly a;
+  a.add("HoistingSpring", "hoist", {{"stiffness", k}, {"damping", c}, {"feed_rate", V}});
+  a.mass("block", M, 0.0);
+  a.connect("block", "hoist.port");
+  auto m = a.compile({{"e", "hoist.displacement"}, {"v", "hoist.velocity"}, {"hook", "hoist.hook_load_variation"}});
+  auto x = initial(*m);
+  double t = 0;
+  for (int check = 0; check < 4; ++check) {
+    rk4_steps(*m, x, t, 1e-5, 5000, [](double, const std::vector<double>&) {});
+    t += 0.05;
+    const double decay = std::exp(-zeta * wn * t);
+    const double e = -V / wd * decay * std::sin(wd * t);
+    const double de = -V * decay * (std::cos(wd * t) - zeta * wn / wd * std::sin(wd * t));
+    const auto y = outputs(*m, t, x);
+    EXPECT_NEAR(y[0], e, 1e-9 * V) << "t = " << t;
+    EXPECT_NEAR(y[1], V + de, 1e-8 * V) << "t = " << t;
+    EXPECT_NEAR(y[2], k * e + c * de, 1e-6 * k * V / wn) << "t = " << t;
+  }
+}
+
 // Rod hung from the hoist, free at the bottom. Continuous rod u = U(x) e^{iwt}, beta = w / c,
 // U = cos(beta (L - x)) (free bottom). Top: E A U'(0) = (k - m w^2) U(0) (spring and block mass)
 // => beta L tan(beta L) = (k - m c^2 beta^2) L / (E A), first root in (0, pi/2).
