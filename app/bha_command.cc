@@ -176,8 +176,7 @@ int run_bha(const BhaOptions& o) {
     sw << "wob_n";
     for (std::size_t k = 0; k < n_modes; ++k) sw << ",mode" << k + 1 << "_hz";
     sw << "\n";
-    std::vector<Eigen::VectorXd> previous;
-    std::vector<std::size_t> number;  // current FE index -> mode number
+    std::vector<Eigen::VectorXcd> previous;
     std::string wob_name;
     for (const auto& c : spec.components)
       if (c.id == bha.id() && c.parameters.count("wob")) wob_name = c.parameters.at("wob").value;
@@ -190,16 +189,18 @@ int run_bha(const BhaOptions& o) {
       point_overrides[wob_name] = w;
       std::unique_ptr<components::Component> h;
       const auto& b = find_bha(spec, bha.id(), h, point_overrides);
-      std::vector<Eigen::VectorXd> current;
-      for (std::size_t m = 0; m < n_modes; ++m) current.push_back(b.beam().vector(m));
+      // The Bha's analyses' modes at this WOB (with the torque, if set: twisted shapes, complex MAC).
+      const auto point_shapes = components::bha_mode_shapes(b, n_modes);
+      std::vector<Eigen::VectorXcd> current;
+      for (const auto& m : point_shapes) current.push_back(m.vector);
       std::vector<double> f(n_modes, std::numeric_limits<double>::quiet_NaN());
       const auto map = previous.empty() ? std::vector<std::size_t>()
                                         : components::track_modes(previous, current, b.beam().mass_matrix());
-      std::vector<Eigen::VectorXd> ordered(n_modes);
-      for (std::size_t m = 0; m < n_modes; ++m) {
+      std::vector<Eigen::VectorXcd> ordered(n_modes);
+      for (std::size_t m = 0; m < current.size(); ++m) {
         const std::size_t slot = map.empty() ? m : map[m];
         if (slot < n_modes) {
-          f[slot] = b.beam().frequency_hz(m);
+          f[slot] = point_shapes[m].frequency_hz;
           ordered[slot] = current[m];
         }
       }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -77,38 +78,115 @@ std::vector<double> bha_clearances(const Bha& bha, const std::vector<double>& no
 // equations and - A x in the y ones (A = torque_matrix(T)), so in the whirl coordinate z = x + i y
 // M z'' + (K - i A) z = F_x + i F_y, one complex problem of one plane's size. Its modes are those of
 // (K - i A) Z = w^2 M Z: twisted (complex) shapes whose deflection is the whirl radius |Z|.
+//
+// The lowest of them by shift-invert: the Krylov space of (K - i A - sigma M)^-1 M (one sparse LU of
+// the banded matrix, then a solve per vector) holds the eigenvectors nearest the shift sigma first;
+// Rayleigh-Ritz on it (the small dense pencil V^H (K - i A) V, V^H M V) gives them to the residual
+// tolerance, and the space grows until the wanted ones pass it (Saad, "Numerical Methods for Large
+// Eigenvalue Problems", 2011, ch. 4 and 8). sigma lies below the untorqued lowest w^2, which the torque
+// lowers, so the nearest ones are the lowest.
+struct BhaComplexModes {
+  std::vector<std::complex<double>> omega_squared;  // ascending real part
+  std::vector<Eigen::VectorXcd> vectors;            // over the free dofs
+};
+
+BhaComplexModes bha_torque_modes(const Bha& bha, std::size_t count) {
+  using Complex = std::complex<double>;
+  using SparseC = Eigen::SparseMatrix<Complex>;
+  const auto& beam = bha.beam();
+  const auto& free = beam.free_dofs();
+  const Index nf = bha_index(free.size());
+  const Eigen::MatrixXd A = beam.torque_matrix(bha.torque());
+  const Eigen::MatrixXd& K = beam.stiffness_matrix();
+  const Eigen::MatrixXd& M = beam.mass_matrix();
+  // Hermite elements couple neighbouring nodes only: every nonzero lies within 3 dofs of the diagonal.
+  std::vector<Eigen::Triplet<Complex>> kt, mt;
+  for (Index i = 0; i < nf; ++i)
+    for (Index j = std::max<Index>(0, i - 4); j < std::min<Index>(nf, i + 5); ++j) {
+      const Index a = free[static_cast<std::size_t>(i)], b = free[static_cast<std::size_t>(j)];
+      if (K(a, b) != 0.0 || A(a, b) != 0.0) kt.emplace_back(i, j, Complex(K(a, b), -A(a, b)));
+      if (M(a, b) != 0.0) mt.emplace_back(i, j, Complex(M(a, b), 0.0));
+    }
+  SparseC Kz(nf, nf), Mz(nf, nf);
+  Kz.setFromTriplets(kt.begin(), kt.end());
+  Mz.setFromTriplets(mt.begin(), mt.end());
+  const std::size_t wanted = std::min<std::size_t>(count, static_cast<std::size_t>(nf));
+  const double lowest = beam.omega_squared(0);
+  const double scale = std::max(std::fabs(lowest), 1e-2 * std::fabs(beam.omega_squared(beam.size() - 1)));
+  const double sigma = lowest - 0.5 * std::max(scale, 1e-12);
+  Eigen::SparseLU<SparseC> lu;
+  lu.compute(SparseC(Kz - Complex(sigma, 0.0) * Mz));
+  if (lu.info() != Eigen::Success) throw std::runtime_error(bha.id() + ": the torque-coupled shift-invert LU failed");
+
+  // Arnoldi on Op = (K - i A - sigma M)^-1 M: basis V (orthonormal), images W = Op V, the projection
+  // H = V^H W has eigenvalues nu = 1 / (w^2 - sigma). Only LU solves enter H, no product with the
+  // stiff K (whose rounding would be ~1e-16 of the largest w^2, 1e12 for short elements).
+  std::vector<Eigen::VectorXcd> basis, images;
+  const auto extend = [&](Eigen::VectorXcd x) {
+    for (int pass = 0; pass < 2; ++pass)  // Gram-Schmidt twice: orthogonal to rounding
+      for (const auto& b : basis) x -= b * b.dot(x);
+    const double n = x.norm();
+    if (!(n > 1e-13 * std::sqrt(static_cast<double>(nf)))) return false;  // invariant: every reachable mode is in
+    basis.push_back(x / n);
+    images.push_back(lu.solve(Mz * basis.back()));
+    return true;
+  };
+  // A start vector with every mode in it (no symmetry of the layout can cancel one).
+  Eigen::VectorXcd start(nf);
+  for (Index i = 0; i < nf; ++i) start(i) = Complex(1.0 + 0.37 * std::sin(1.3 * static_cast<double>(i)), 0.0);
+  bool invariant = !extend(start);
+  BhaComplexModes out;
+  for (std::size_t size = std::min<std::size_t>(static_cast<std::size_t>(nf), 2 * wanted + 10);;
+       size = std::min<std::size_t>(static_cast<std::size_t>(nf), size + 10)) {
+    while (basis.size() < size && !invariant) invariant = !extend(images.back());
+    const Index m = bha_index(basis.size());
+    Eigen::MatrixXcd V(nf, m), W(nf, m);
+    for (Index k = 0; k < m; ++k) {
+      V.col(k) = basis[static_cast<std::size_t>(k)];
+      W.col(k) = images[static_cast<std::size_t>(k)];
+    }
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(V.adjoint() * W);
+    if (es.info() != Eigen::Success) throw std::runtime_error(bha.id() + ": the torque-coupled eigen-solve failed");
+    std::vector<Complex> w2(static_cast<std::size_t>(m));
+    std::vector<Index> order(static_cast<std::size_t>(m));
+    for (Index i = 0; i < m; ++i) {
+      const Complex nu = es.eigenvalues()(i);
+      w2[static_cast<std::size_t>(i)] = std::abs(nu) > 0 ? sigma + 1.0 / nu : Complex(kInf, 0.0);
+      order[static_cast<std::size_t>(i)] = i;
+    }
+    std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+      return w2[static_cast<std::size_t>(a)].real() < w2[static_cast<std::size_t>(b)].real();
+    });
+    out = {};
+    bool converged = true;
+    for (std::size_t k = 0; k < std::min<std::size_t>(wanted, order.size()); ++k) {
+      const Index j = order[k];
+      const Complex nu = es.eigenvalues()(j);
+      const Eigen::VectorXcd y = es.eigenvectors().col(j), z = V * y;
+      // Residual of the inverted problem, |Op z - nu z| / (|nu| |z|): 1e-10 is that of w^2 - sigma.
+      if ((W * y - nu * z).norm() > 1e-10 * std::abs(nu) * z.norm()) converged = false;
+      out.omega_squared.push_back(w2[static_cast<std::size_t>(j)]);
+      out.vectors.push_back(z);
+    }
+    if ((converged && out.omega_squared.size() == wanted) || invariant || size == static_cast<std::size_t>(nf))
+      return out;
+  }
+}
+
 std::vector<BhaModeShape> bha_torque_mode_shapes(const Bha& bha, std::size_t count) {
   using Complex = std::complex<double>;
   const auto& beam = bha.beam();
   const auto& free = beam.free_dofs();
   const Index nf = bha_index(free.size()), nd = beam.mass_matrix().rows();
-  const Eigen::MatrixXd A = beam.torque_matrix(bha.torque());
-  Eigen::MatrixXcd Kz(nf, nf);
-  Eigen::MatrixXd Mf(nf, nf);
-  for (Index i = 0; i < nf; ++i)
-    for (Index j = 0; j < nf; ++j) {
-      const Index a = free[static_cast<std::size_t>(i)], b = free[static_cast<std::size_t>(j)];
-      Kz(i, j) = Complex(beam.stiffness_matrix()(a, b), -A(a, b));
-      Mf(i, j) = beam.mass_matrix()(a, b);
-    }
-  // L^-1 (K - i A) L^-T with M = L L^T: a standard complex eigenproblem.
-  const Eigen::MatrixXd Linv = Eigen::LLT<Eigen::MatrixXd>(Mf).matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
-  const Eigen::MatrixXcd H = Linv.cast<Complex>() * Kz * Linv.transpose().cast<Complex>();
-  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(H);
-  if (es.info() != Eigen::Success) throw std::runtime_error(bha.id() + ": the torque-coupled eigen-solve failed");
-  std::vector<Index> order(static_cast<std::size_t>(nf));
-  for (Index i = 0; i < nf; ++i) order[static_cast<std::size_t>(i)] = i;
-  std::sort(order.begin(), order.end(),
-            [&](Index a, Index b) { return es.eigenvalues()(a).real() < es.eigenvalues()(b).real(); });
+  const BhaComplexModes modes = bha_torque_modes(bha, count);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(nd);
   for (Index i = 0; i < nd; i += 2) r(i) = 1.0;
   const Eigen::VectorXd Mr = beam.mass_matrix() * r;
   std::vector<BhaModeShape> out;
-  for (std::size_t k = 0; k < std::min<std::size_t>(count, order.size()); ++k) {
-    const Complex w2 = es.eigenvalues()(order[k]);
-    const Eigen::VectorXcd y = Linv.transpose().cast<Complex>() * es.eigenvectors().col(order[k]);
+  for (std::size_t k = 0; k < modes.vectors.size(); ++k) {
+    const Complex w2 = modes.omega_squared[k];
     Eigen::VectorXcd z = Eigen::VectorXcd::Zero(nd);
-    for (Index i = 0; i < nf; ++i) z(free[static_cast<std::size_t>(i)]) = y(i);
+    for (Index i = 0; i < nf; ++i) z(free[static_cast<std::size_t>(i)]) = modes.vectors[k](i);
     Index at = 0;
     for (Index i = 0; i < nd; i += 2)
       if (std::abs(z(i)) > std::abs(z(at))) at = i;
@@ -121,20 +199,16 @@ std::vector<BhaModeShape> bha_torque_mode_shapes(const Bha& bha, std::size_t cou
     std::vector<Complex> moment, shear;
     bha_internal_forces(bha, beam.nodes(), z, moment, shear);
     for (const Complex& v : moment) m.moment.push_back(std::abs(v));
+    m.vector = std::move(z);
     out.push_back(std::move(m));
   }
   return out;
 }
 
-}  // namespace
-
-double modal_assurance(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::MatrixXd& M) {
-  const double ab = a.dot(M * b), aa = a.dot(M * a), bb = b.dot(M * b);
-  return aa > 0 && bb > 0 ? ab * ab / (aa * bb) : 0.0;
-}
-
-std::vector<std::size_t> track_modes(const std::vector<Eigen::VectorXd>& previous,
-                                     const std::vector<Eigen::VectorXd>& current, const Eigen::MatrixXd& M) {
+// For each current shape the previous one it continues: largest MAC first, each previous shape once.
+template <class Vector>
+std::vector<std::size_t> bha_track_by_mac(const std::vector<Vector>& previous, const std::vector<Vector>& current,
+                                          const Eigen::MatrixXd& M) {
   struct Candidate {
     double mac;
     std::size_t cur, prev;
@@ -156,6 +230,175 @@ std::vector<std::size_t> track_modes(const std::vector<Eigen::VectorXd>& previou
   for (auto& o : out)
     if (o == std::numeric_limits<std::size_t>::max()) o = next++;
   return out;
+}
+
+// The static solve with the drive torque T (docs/components/Bha.md, "Static"): the planes couple as in
+// the modes, [[K, A], [-A, K]] [x; y] = [f; 0] + R, so the BHA leaves the plane of the inclination and
+// a node on the wall touches it at an angle theta: (x, y) = c (cos theta, sin theta), the reaction
+// along the radius (a frictionless wall). Per active set and angles the problem is linear: the node's
+// radial displacement is c, its tangential t free (u = T q + u0, the reduced system T^T S T q =
+// T^T (f - S u0)); theta then moves by atan(t / c) onto the circle until t vanishes. Contacts are added
+// where |(x, y)| passes the clearance and released where the wall would pull, as in the planar solve.
+struct BhaTwoPlaneStatic {
+  Eigen::VectorXd x, y, Rx, Ry;  // nodal vectors (w, theta per node) of both planes, reactions on the BHA
+  std::vector<double> angle;     // contact angle per node (valid where on_wall)
+  std::vector<bool> on_wall;
+  int iterations = 0;
+};
+
+BhaTwoPlaneStatic bha_static_with_torque(const Bha& bha, const Eigen::VectorXd& f, const std::vector<bool>& held,
+                                         const std::vector<double>& gap, int max_iterations) {
+  const auto& beam = bha.beam();
+  const Index nd = beam.stiffness_matrix().rows();
+  const std::size_t nn = static_cast<std::size_t>(nd / 2);
+  const Eigen::MatrixXd& K = beam.stiffness_matrix();
+  const Eigen::MatrixXd A = beam.torque_matrix(bha.torque());
+  double diag = 0;
+  for (Index i = 0; i < nd; ++i) diag = std::max(diag, std::fabs(K(i, i)));
+  std::vector<Eigen::Triplet<double>> st;
+  for (Index i = 0; i < nd; ++i)
+    for (Index j = std::max<Index>(0, i - 4); j < std::min<Index>(nd, i + 5); ++j) {
+      if (K(i, j) != 0.0) st.emplace_back(i, j, K(i, j)), st.emplace_back(nd + i, nd + j, K(i, j));
+      if (A(i, j) != 0.0) st.emplace_back(i, nd + j, A(i, j)), st.emplace_back(nd + i, j, -A(i, j));
+    }
+  Eigen::SparseMatrix<double> S(2 * nd, 2 * nd);
+  S.setFromTriplets(st.begin(), st.end());
+  Eigen::VectorXd f2 = Eigen::VectorXd::Zero(2 * nd);
+  f2.head(nd) = f;
+  const double load = std::max(f.cwiseAbs().sum(), 1e-300);
+  const double gap_scale = std::max(1e-6, *std::min_element(gap.begin(), gap.end()));
+
+  BhaTwoPlaneStatic out;
+  out.angle.assign(nn, 0.0);
+  out.on_wall.assign(nn, false);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(2 * nd), R;
+  // The wall's push lambda per node (its reaction is -lambda (cos, sin)): as the node moves along the
+  // wall by t the reaction turns with it, a tangential stiffness lambda / c that makes the angle update
+  // a Newton step (without it the angles of a long contact region drift instead of converging).
+  std::vector<double> pressure(nn, 0.0);
+  const auto update_pressure = [&] {
+    for (std::size_t node = 0; node < nn; ++node) {
+      const Index i = bha_index(2 * node);
+      pressure[node] = out.on_wall[node]
+                           ? std::max(0.0, -(R(i) * std::cos(out.angle[node]) + R(nd + i) * std::sin(out.angle[node])))
+                           : 0.0;
+    }
+  };
+  for (out.iterations = 1;; ++out.iterations) {
+    if (out.iterations > max_iterations)
+      throw std::runtime_error("component '" + bha.id() +
+                               "': the static contact iteration with torque did not settle in " +
+                               std::to_string(max_iterations) + " steps");
+    // Columns of T: each free dof of either plane, one tangential dof per node on the wall.
+    std::vector<Eigen::Triplet<double>> tt, turning;
+    Eigen::VectorXd u0 = Eigen::VectorXd::Zero(2 * nd);
+    std::vector<Index> wall_column(nn, -1);
+    Index q = 0;
+    for (Index i = 0; i < nd; ++i) {
+      const std::size_t node = static_cast<std::size_t>(i / 2);
+      if (held[static_cast<std::size_t>(i)]) continue;
+      if (i % 2 == 0 && out.on_wall[node]) {
+        const double c = std::cos(out.angle[node]), s = std::sin(out.angle[node]);
+        u0(i) = gap[node] * c;
+        u0(nd + i) = gap[node] * s;
+        tt.emplace_back(i, q, -s);
+        tt.emplace_back(nd + i, q, c);
+        wall_column[node] = q++;
+        if (pressure[node] > 0) turning.emplace_back(wall_column[node], wall_column[node], pressure[node] / gap[node]);
+        continue;
+      }
+      tt.emplace_back(i, q++, 1.0);
+      tt.emplace_back(nd + i, q++, 1.0);
+    }
+    if (q > 0) {
+      Eigen::SparseMatrix<double> T(2 * nd, q);
+      T.setFromTriplets(tt.begin(), tt.end());
+      const Eigen::SparseMatrix<double> Tt = T.transpose();
+      Eigen::SparseMatrix<double> reduced = Tt * S * T;
+      Eigen::SparseMatrix<double> hold(q, q);  // holds a rigid mechanism (free top, no contact yet) at rest
+      hold.setIdentity();
+      reduced += 1e-12 * diag * hold;
+      Eigen::SparseMatrix<double> wall_turning(q, q);
+      wall_turning.setFromTriplets(turning.begin(), turning.end());
+      reduced += wall_turning;
+      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+      lu.compute(reduced);
+      if (lu.info() != Eigen::Success)
+        throw std::runtime_error("component '" + bha.id() + "': the static stiffness matrix with torque is singular");
+      const Eigen::VectorXd rhs = Tt * (f2 - S * u0);
+      u = T * lu.solve(rhs) + u0;
+    } else {
+      u = u0;
+    }
+    R = S * u - f2;
+    update_pressure();
+    // A contact the wall would pull is released first (the worst one at a time): its angle has no
+    // equilibrium to converge to.
+    std::size_t worst = nn;
+    double wrong = 1e-9 * load;
+    for (std::size_t node = 0; node < nn; ++node) {
+      if (!out.on_wall[node]) continue;
+      const Index i = bha_index(2 * node);
+      const double outward = R(i) * std::cos(out.angle[node]) + R(nd + i) * std::sin(out.angle[node]);
+      if (outward > wrong) wrong = outward, worst = node;
+    }
+    if (worst != nn) {
+      out.on_wall[worst] = false;
+      continue;
+    }
+    // Each wall node's angle moves onto the circle through its tangential displacement.
+    bool moved = false;
+    for (std::size_t node = 0; node < nn; ++node)
+      if (out.on_wall[node]) {
+        const Index i = bha_index(2 * node);
+        const double c = std::cos(out.angle[node]), s = std::sin(out.angle[node]);
+        const double t = -s * u(i) + c * u(nd + i);
+        if (std::fabs(t) > 1e-9 * gap_scale) moved = true;
+        out.angle[node] += std::atan2(t, gap[node]);
+      }
+    if (moved) continue;
+    bool added = false;
+    for (std::size_t node = 0; node < nn; ++node) {
+      const Index i = bha_index(2 * node);
+      if (out.on_wall[node] || held[2 * node]) continue;
+      if (std::hypot(u(i), u(nd + i)) > gap[node] + 1e-9 * gap_scale) {
+        out.on_wall[node] = true;
+        out.angle[node] = std::atan2(u(nd + i), u(i));
+        added = true;
+      }
+    }
+    if (!added) break;
+  }
+  out.x = u.head(nd);
+  out.y = u.tail(nd);
+  out.Rx = R.head(nd);
+  out.Ry = R.tail(nd);
+  return out;
+}
+
+}  // namespace
+
+double modal_assurance(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::MatrixXd& M) {
+  const double ab = a.dot(M * b), aa = a.dot(M * a), bb = b.dot(M * b);
+  return aa > 0 && bb > 0 ? ab * ab / (aa * bb) : 0.0;
+}
+
+double modal_assurance(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::MatrixXd& M) {
+  const auto times_M = [&](const Eigen::VectorXcd& x) -> Eigen::VectorXcd {
+    return (M * x.real()).cast<std::complex<double>>() + std::complex<double>(0, 1) * (M * x.imag());
+  };
+  const double ab = std::norm(a.dot(times_M(b))), aa = a.dot(times_M(a)).real(), bb = b.dot(times_M(b)).real();
+  return aa > 0 && bb > 0 ? ab / (aa * bb) : 0.0;
+}
+
+std::vector<std::size_t> track_modes(const std::vector<Eigen::VectorXd>& previous,
+                                     const std::vector<Eigen::VectorXd>& current, const Eigen::MatrixXd& M) {
+  return bha_track_by_mac(previous, current, M);
+}
+
+std::vector<std::size_t> track_modes(const std::vector<Eigen::VectorXcd>& previous,
+                                     const std::vector<Eigen::VectorXcd>& current, const Eigen::MatrixXd& M) {
+  return bha_track_by_mac(previous, current, M);
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> pair_planes(const std::vector<double>& frequencies,
@@ -202,6 +445,7 @@ std::vector<BhaModeShape> bha_mode_shapes(const Bha& bha, std::size_t count) {
     for (std::size_t i = 0; i < beam.nodes().size(); ++i) m.deflection.push_back(v(bha_index(2 * i)));
     std::vector<double> shear;
     bha_internal_forces(bha, beam.nodes(), v, m.moment, shear);
+    m.vector = v.cast<std::complex<double>>();
     out.push_back(std::move(m));
   }
   return out;
@@ -401,62 +645,71 @@ BhaStatic bha_static(const Bha& bha) {
 
   BhaStatic out;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(nd), R = Eigen::VectorXd::Zero(nd);
+  Eigen::VectorXd wy = Eigen::VectorXd::Zero(nd), Ry = Eigen::VectorXd::Zero(nd);
   const int max_iterations = static_cast<int>(4 * nn) + 50;
-  for (out.iterations = 1;; ++out.iterations) {
-    if (out.iterations > max_iterations)
-      throw std::runtime_error("component '" + bha.id() + "': the static contact iteration did not settle in " +
-                               std::to_string(max_iterations) + " active-set changes");
-    std::vector<Index> unknown;
-    w.setZero();
+  if (bha.torque() != 0.0) {
+    const BhaTwoPlaneStatic two = bha_static_with_torque(bha, f, held, gap, 4 * max_iterations);
+    w = two.x, wy = two.y, R = two.Rx, Ry = two.Ry;
+    out.iterations = two.iterations;
     for (std::size_t i = 0; i < nn; ++i)
-      if (side[i] != 0) w(bha_index(2 * i)) = side[i] * gap[i];
-    for (Index i = 0; i < nd; ++i)
-      if (!held[static_cast<std::size_t>(i)] && !(i % 2 == 0 && side[static_cast<std::size_t>(i / 2)] != 0))
-        unknown.push_back(i);
-    const Index nu = bha_index(unknown.size());
-    if (nu > 0) {
-      // K is banded (Hermite elements couple neighbouring nodes only): a sparse LU per active set.
-      std::vector<Index> position(static_cast<std::size_t>(nd), -1);
-      for (Index a = 0; a < nu; ++a) position[static_cast<std::size_t>(unknown[static_cast<std::size_t>(a)])] = a;
-      std::vector<Eigen::Triplet<double>> entries;
-      const Eigen::VectorXd rhs_full = f - K * w;
-      Eigen::VectorXd rhs(nu);
-      for (Index a = 0; a < nu; ++a) {
-        const Index i = unknown[static_cast<std::size_t>(a)];
-        rhs(a) = rhs_full(i);
-        for (Index j = std::max<Index>(0, i - 4); j < std::min<Index>(nd, i + 5); ++j)
-          if (const Index b = position[static_cast<std::size_t>(j)]; b >= 0 && K(i, j) != 0.0)
-            entries.emplace_back(a, b, K(i, j));
-        entries.emplace_back(a, a, 1e-12 * diag);  // holds a rigid mechanism (free top, no contact yet) at rest
+      if (two.on_wall[i]) side[i] = std::cos(two.angle[i]) < 0 ? -1 : 1;
+  } else {
+    for (out.iterations = 1;; ++out.iterations) {
+      if (out.iterations > max_iterations)
+        throw std::runtime_error("component '" + bha.id() + "': the static contact iteration did not settle in " +
+                                 std::to_string(max_iterations) + " active-set changes");
+      std::vector<Index> unknown;
+      w.setZero();
+      for (std::size_t i = 0; i < nn; ++i)
+        if (side[i] != 0) w(bha_index(2 * i)) = side[i] * gap[i];
+      for (Index i = 0; i < nd; ++i)
+        if (!held[static_cast<std::size_t>(i)] && !(i % 2 == 0 && side[static_cast<std::size_t>(i / 2)] != 0))
+          unknown.push_back(i);
+      const Index nu = bha_index(unknown.size());
+      if (nu > 0) {
+        // K is banded (Hermite elements couple neighbouring nodes only): a sparse LU per active set.
+        std::vector<Index> position(static_cast<std::size_t>(nd), -1);
+        for (Index a = 0; a < nu; ++a) position[static_cast<std::size_t>(unknown[static_cast<std::size_t>(a)])] = a;
+        std::vector<Eigen::Triplet<double>> entries;
+        const Eigen::VectorXd rhs_full = f - K * w;
+        Eigen::VectorXd rhs(nu);
+        for (Index a = 0; a < nu; ++a) {
+          const Index i = unknown[static_cast<std::size_t>(a)];
+          rhs(a) = rhs_full(i);
+          for (Index j = std::max<Index>(0, i - 4); j < std::min<Index>(nd, i + 5); ++j)
+            if (const Index b = position[static_cast<std::size_t>(j)]; b >= 0 && K(i, j) != 0.0)
+              entries.emplace_back(a, b, K(i, j));
+          entries.emplace_back(a, a, 1e-12 * diag);  // holds a rigid mechanism (free top, no contact yet) at rest
+        }
+        Eigen::SparseMatrix<double> A(nu, nu);
+        A.setFromTriplets(entries.begin(), entries.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+        lu.compute(A);
+        if (lu.info() != Eigen::Success)
+          throw std::runtime_error("component '" + bha.id() + "': the static stiffness matrix is singular");
+        const Eigen::VectorXd x = lu.solve(rhs);
+        for (Index a = 0; a < nu; ++a) w(unknown[static_cast<std::size_t>(a)]) = x(a);
       }
-      Eigen::SparseMatrix<double> A(nu, nu);
-      A.setFromTriplets(entries.begin(), entries.end());
-      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-      lu.compute(A);
-      if (lu.info() != Eigen::Success)
-        throw std::runtime_error("component '" + bha.id() + "': the static stiffness matrix is singular");
-      const Eigen::VectorXd x = lu.solve(rhs);
-      for (Index a = 0; a < nu; ++a) w(unknown[static_cast<std::size_t>(a)]) = x(a);
-    }
-    R = K * w - f;
-    bool added = false;
-    for (std::size_t i = 0; i < nn; ++i) {
-      if (side[i] != 0 || held[2 * i]) continue;
-      const double wi = w(bha_index(2 * i));
-      if (wi < -gap[i] - 1e-9 * gap_scale) side[i] = -1, added = true;
-      else if (wi > gap[i] + 1e-9 * gap_scale) side[i] = 1, added = true;
-    }
-    if (added) continue;
-    // A contact that pulls the BHA onto the wall is released (the worst one at a time).
-    std::size_t worst = nn;
-    double wrong = 1e-9 * load;
-    for (std::size_t i = 0; i < nn; ++i)
-      if (side[i] != 0 && side[i] * R(bha_index(2 * i)) > wrong) {
-        wrong = side[i] * R(bha_index(2 * i));
-        worst = i;
+      R = K * w - f;
+      bool added = false;
+      for (std::size_t i = 0; i < nn; ++i) {
+        if (side[i] != 0 || held[2 * i]) continue;
+        const double wi = w(bha_index(2 * i));
+        if (wi < -gap[i] - 1e-9 * gap_scale) side[i] = -1, added = true;
+        else if (wi > gap[i] + 1e-9 * gap_scale) side[i] = 1, added = true;
       }
-    if (worst == nn) break;
-    side[worst] = 0;
+      if (added) continue;
+      // A contact that pulls the BHA onto the wall is released (the worst one at a time).
+      std::size_t worst = nn;
+      double wrong = 1e-9 * load;
+      for (std::size_t i = 0; i < nn; ++i)
+        if (side[i] != 0 && side[i] * R(bha_index(2 * i)) > wrong) {
+          wrong = side[i] * R(bha_index(2 * i));
+          worst = i;
+        }
+      if (worst == nn) break;
+      side[worst] = 0;
+    }
   }
 
   out.nodes = nodes;
@@ -467,15 +720,17 @@ BhaStatic bha_static(const Bha& bha) {
   out.shear = shear;
   for (std::size_t i = 0; i < nn; ++i) {
     out.deflection.push_back(w(bha_index(2 * i)));
+    out.deflection_y.push_back(wy(bha_index(2 * i)));
     out.slope.push_back(w(bha_index(2 * i + 1)));
     out.axial_force.push_back(bha.axial_force(nodes[i]));
   }
   out.bit_tilt = w(1);
+  // Side force: the reaction's magnitude (both planes with torque); its side: where it pushes from.
   const auto reaction = [&](const std::string& name, std::size_t node) {
-    const double r = R(bha_index(2 * node));
+    const double r = R(bha_index(2 * node)), magnitude = std::hypot(r, Ry(bha_index(2 * node)));
     const bool holds = held[2 * node] || side[node] != 0;
     out.reactions.push_back(
-        {name, nodes[node], holds ? std::fabs(r) : 0.0, holds && r != 0 ? (r > 0 ? "low" : "high") : "", nodes[node]});
+        {name, nodes[node], holds ? magnitude : 0.0, holds && r != 0 ? (r > 0 ? "low" : "high") : "", nodes[node]});
   };
   std::vector<bool> named(nn, false);
   reaction("bit", 0);
@@ -497,10 +752,10 @@ BhaStatic bha_static(const Bha& bha) {
       continue;
     }
     std::size_t j = i;
-    double sum = 0;
-    while (j < nn && !named[j] && side[j] == side[i]) sum += R(bha_index(2 * j++));
+    double sum = 0, sum_y = 0;
+    for (; j < nn && !named[j] && side[j] == side[i]; ++j) sum += R(bha_index(2 * j)), sum_y += Ry(bha_index(2 * j));
     out.reactions.push_back(
-        {"wall" + std::to_string(++regions), nodes[i], std::fabs(sum), sum > 0 ? "low" : "high", nodes[j - 1]});
+        {"wall" + std::to_string(++regions), nodes[i], std::hypot(sum, sum_y), sum > 0 ? "low" : "high", nodes[j - 1]});
     i = j;
   }
   return out;

@@ -25,6 +25,12 @@ double modal_assurance(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const
 std::vector<std::size_t> track_modes(const std::vector<Eigen::VectorXd>& previous,
                                      const std::vector<Eigen::VectorXd>& current, const Eigen::MatrixXd& M);
 
+// The same for complex shapes (torque-coupled modes, BhaModeShape::vector), with
+// MAC(a, b) = |a^H M b|^2 / ((a^H M a)(b^H M b)); equal to the above for real vectors.
+double modal_assurance(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::MatrixXd& M);
+std::vector<std::size_t> track_modes(const std::vector<Eigen::VectorXcd>& previous,
+                                     const std::vector<Eigen::VectorXcd>& current, const Eigen::MatrixXd& M);
+
 // Pairs the modes of a two-plane solution (vectors [x dofs; y dofs], `M` one plane's mass matrix)
 // into mechanical modes: two modes are the x/y copies of one when their frequencies agree to
 // `tolerance` (relative) and the dominant-plane shapes have MAC > 0.99. Returns the pairs
@@ -38,6 +44,9 @@ struct BhaModeShape {
   double participation = 0;
   std::vector<double> deflection;  // at BhaProfileGrid nodes, max |w| = 1
   std::vector<double> moment;      // EI w'' for that scaling [N m per m of deflection]
+  // The full nodal vector (w, theta per node) in the whirl coordinate z = x + i y: the real shape of
+  // one plane without torque, the twisted shape with it; for tracking modes by shape (MAC).
+  Eigen::VectorXcd vector;
 };
 // The first `count` mechanical modes of the Bha's FE model, on its nodes (Bha::beam().nodes()).
 std::vector<BhaModeShape> bha_mode_shapes(const Bha& bha, std::size_t count);
@@ -76,6 +85,9 @@ struct BhaReaction {
 };
 struct BhaStatic {
   std::vector<double> nodes, deflection, slope, moment, shear, axial_force, clearance;  // along the BHA, SI
+  // Out of the plane of the inclination, a quarter turn from the high side in the sense of rotation
+  // (x toward y): nonzero only with the drive torque, which twists the deflection out of that plane.
+  std::vector<double> deflection_y;
   std::vector<BhaReaction> reactions;
   double bit_tilt = 0;  // slope at the bit [rad], positive toward the high side
   int iterations = 0;
@@ -83,8 +95,10 @@ struct BhaStatic {
 // Static equilibrium in the plane of the inclination (w positive toward the high side): K w = f + R
 // with K the FE stiffness under the axial force (elastic + geometric), f the lateral buoyed weight
 // (distributed and lumped), R the support and wall reactions; every node not held by a support is
-// a unilateral contact |w| <= clearance (active-set iteration). Throws std::runtime_error if the
-// hole diameter is unknown or the iteration does not settle.
+// a unilateral contact |w| <= clearance (active-set iteration). With the Bha's torque both planes:
+// [[K, A], [-A, K]] [x; y] = [f; 0] + R, contacts |(x, y)| <= clearance with radial reactions; side
+// forces are the reactions' magnitudes; slope, moment and shear stay those of the inclination's plane. Throws
+// std::runtime_error if the hole diameter is unknown or the iteration does not settle.
 BhaStatic bha_static(const Bha& bha);
 
 }  // namespace drillbond::components
