@@ -161,12 +161,12 @@ int run_bha(const BhaOptions& o) {
          << bha_number(r.to) << "\n";
     files.stage_text(o.out + "/static.csv", st.str());
     std::ostringstream pr;
-    pr << "s_m,deflection_m,slope_rad,moment_n_m,shear_n,axial_force_n,clearance_m\n";
+    pr << "s_m,deflection_m,slope_rad,moment_n_m,shear_n,axial_force_n,clearance_m,deflection_y_m\n";
     for (std::size_t i = 0; i < statics->nodes.size(); ++i)
       pr << bha_number(statics->nodes[i]) << "," << bha_number(statics->deflection[i]) << ","
          << bha_number(statics->slope[i]) << "," << bha_number(statics->moment[i]) << ","
          << bha_number(statics->shear[i]) << "," << bha_number(statics->axial_force[i]) << ","
-         << bha_number(statics->clearance[i]) << "\n";
+         << bha_number(statics->clearance[i]) << "," << bha_number(statics->deflection_y[i]) << "\n";
     files.stage_text(o.out + "/static_profile.csv", pr.str());
   }
   // Modes over a WOB range, numbered by shape (MAC against the previous WOB point).

@@ -3,3 +3,5 @@ drillbond_test(app_tests SOURCES app_test.cc mechanical_modes_test.cc mode_class
 add_dependencies(app_tests drillbond)
 drillbond_test(sweep_reuse_tests SOURCES sweep_reuse_test.cc LIBS drillbond_app)
 add_dependencies(sweep_reuse_tests drillbond)
+drillbond_test(bha_torque_cli_tests SOURCES bha_torque_cli_test.cc)
+add_dependencies(bha_torque_cli_tests drillbond)
