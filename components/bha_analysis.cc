@@ -292,7 +292,6 @@ BhaTwoPlaneStatic bha_static_with_torque(const Bha& bha, const Eigen::VectorXd& 
     // Columns of T: each free dof of either plane, one tangential dof per node on the wall.
     std::vector<Eigen::Triplet<double>> tt, turning;
     Eigen::VectorXd u0 = Eigen::VectorXd::Zero(2 * nd);
-    std::vector<Index> wall_column(nn, -1);
     Index q = 0;
     for (Index i = 0; i < nd; ++i) {
       const std::size_t node = static_cast<std::size_t>(i / 2);
@@ -303,8 +302,8 @@ BhaTwoPlaneStatic bha_static_with_torque(const Bha& bha, const Eigen::VectorXd& 
         u0(nd + i) = gap[node] * s;
         tt.emplace_back(i, q, -s);
         tt.emplace_back(nd + i, q, c);
-        wall_column[node] = q++;
-        if (pressure[node] > 0) turning.emplace_back(wall_column[node], wall_column[node], pressure[node] / gap[node]);
+        if (pressure[node] > 0) turning.emplace_back(q, q, pressure[node] / gap[node]);
+        ++q;
         continue;
       }
       tt.emplace_back(i, q++, 1.0);

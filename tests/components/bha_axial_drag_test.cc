@@ -191,14 +191,29 @@ TEST(BhaAxialDrag, LumpedItemsAddToTheAxialChainMass) {
     for (std::size_t r = 0; r < np; ++r)
       J(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = (up[r] - down[r]) / 2e-6;
   }
+  // J mixes spring stiffnesses (1.3e9 N/m) with inverse masses (5e-4 1/kg): Eigen's EigenSolver does not
+  // balance, and on the raw J its eigenvalues were 1.5e-5 (mode 1) and 3.4e-6 (mode 2) low, the
+  // "5e-6 offset" once blamed on the model. Balanced first (a diagonal similarity equalising row and
+  // column norms: Parlett & Reinsch, "Balancing a matrix for calculation of eigenvalues and
+  // eigenvectors", Numer. Math. 13, 1969; LAPACK's dgebal), the chain's frequencies are exact.
+  for (int sweep = 0; sweep < 50; ++sweep)
+    for (Eigen::Index i = 0; i < J.rows(); ++i) {
+      double column = 0, row = 0;
+      for (Eigen::Index j = 0; j < J.rows(); ++j)
+        if (j != i) column += std::fabs(J(j, i)), row += std::fabs(J(i, j));
+      if (column > 0 && row > 0) {
+        const double f = std::sqrt(row / column);
+        J.col(i) *= f;
+        J.row(i) /= f;
+      }
+    }
   const Eigen::VectorXcd ev = J.eigenvalues();
   for (Eigen::Index i = 0; i < 2; ++i) {
     const double w = std::sqrt(es.eigenvalues()[i]);
     double nearest = 1e300;
     for (Eigen::Index j = 0; j < ev.size(); ++j) nearest = std::min(nearest, std::fabs(std::fabs(ev[j].imag()) - w));
-    // 1e-4: the FE-mode chain of MultiSpanBha shows the same 5e-6 offset from this two-mass model (not
-    // explained yet); leaving the item out moves mode 1 by 8 %, a 0.5 % error in its mass by 1.3e-4.
-    EXPECT_LT(nearest, 1e-4 * w) << "axial mode " << i + 1 << " at " << w << " rad/s";
+    // Leaving the item out moves mode 1 by 8 %, a 0.5 % error in its mass by 1.3e-4; measured: 4e-16.
+    EXPECT_LT(nearest, 1e-12 * w) << "axial mode " << i + 1 << " at " << w << " rad/s";
   }
 }
 
