@@ -28,11 +28,7 @@ PortRef RotatingUnbalance::port(const std::string& port) const {
 
 void RotatingUnbalance::build(const BuildContext& ctx) {
   if (!ctx.connected("spin")) {
-    if (!rpm_given_)
-      fail(
-          "needs 'rpm' (the constant rotary speed) unless its 'spin' port is connected to a rotation: "
-          "<connect from=\"pipe.bottom\" to=\"" +
-          id() + ".spin\"/>");
+    if (!rpm_given_) fail(SpinCoupledUnbalance::missing_rpm_message(id()));
     ForceSource::build(ctx);
     return;
   }

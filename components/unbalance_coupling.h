@@ -44,6 +44,12 @@ class SpinCoupledUnbalance {
   SpinCoupledUnbalance(std::string owner, SourceLocation where, double mass_radius)
       : owner_(std::move(owner)), where_(std::move(where)), me_(mass_radius) {}
   static std::string spin_element(const std::string& owner) { return owner + ".spin"; }
+  // The error of an unbalance with neither a constant 'rpm' nor a connected 'spin' port.
+  static std::string missing_rpm_message(const std::string& owner) {
+    return "needs 'rpm' (the constant rotary speed) unless its 'spin' port is connected to a rotation: "
+           "<connect from=\"pipe.bottom\" to=\"" +
+           owner + ".spin\"/>";
+  }
   std::string angle_element() const { return owner_ + ".angle"; }
   std::string coupling_element() const { return owner_ + ".coupling"; }
   void build(BondGraph& graph, std::vector<Plane> planes);
