@@ -136,7 +136,8 @@ std::string section(const std::string& text, const std::string& heading) {
 TEST(DocsCommands, CliSynopsesListEveryOption) {
   const std::string cli = read_file(DRILLBOND_SOURCE_DIR "/docs/cli.md");
   const std::regex option_line(R"(^\s+(-[A-Za-z],)?(--[a-z][a-z-]*))");
-  for (const std::string command : {"simulate", "equations", "modes", "static", "dot", "sweep", "merge"}) {
+  for (const std::string command :
+       {"simulate", "equations", "codegen", "modes", "static", "bha", "upgrade", "dot", "sweep", "merge"}) {
     const std::string sec = section(cli, "## " + command);
     ASSERT_FALSE(sec.empty()) << "docs/cli.md has no section '## " << command << "'";
     const auto open = sec.find("```\n"), close = sec.find("```", open + 4);
