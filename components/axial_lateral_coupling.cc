@@ -13,26 +13,35 @@ std::string coordinate_state_name(const LateralCoordinate& c) {
   return c.field ? c.state_element + ".state" + std::to_string(c.state_port + 1) : c.state_element + ".state";
 }
 
-// Ratio of the MTF between lateral coordinate n and segment k: r = -(G_k eta)_n = -ds_k/deta_n.
+// Ratio of the MTF between lateral coordinate c and segment k: r = -(G_k eta)_c = -ds_k/deta_c, the
+// dot product of row c of G_k with the coordinates. The compiled program evaluates it twice per RHS (the
+// MTF's flow and effort ops) for every coordinate of every segment: 2 x segments x planes x modes^2
+// terms per RHS, the coupling's whole cost. A plane's modal states are adjacent in x, so the row is
+// bound as a dense run of coefficients over [first, first + n) (zeros where G_k has none) and evaluated
+// as one contiguous dot product, without an index load per term. G_k is kept whole, not factored: its
+// rank is not low (docs/components/Bha.md, "Cost of the axial-lateral coupling").
 class ShorteningRateLaw final : public Law {
  public:
   ShorteningRateLaw(std::vector<std::string> states, std::vector<double> coefs)
       : Law(0, 1), names_(std::move(states)), coefs_(std::move(coefs)) {}
   LawPtr bind(const StateResolver& r) const override {
-    auto bound = std::make_shared<ShorteningRateLaw>(*this);
-    bound->index_.clear();
+    std::vector<std::size_t> index;
     for (const auto& n : names_) {
       const auto i = r.find_state(n);
       if (!i) throw std::invalid_argument("axial-lateral coupling cannot find state '" + n + "'");
-      bound->index_.push_back(*i);
+      index.push_back(*i);
     }
+    auto bound = std::make_shared<ShorteningRateLaw>(*this);
+    bound->first_ = *std::min_element(index.begin(), index.end());
+    bound->row_.assign(*std::max_element(index.begin(), index.end()) - bound->first_ + 1, 0.0);
+    for (std::size_t k = 0; k < index.size(); ++k) bound->row_[index[k] - bound->first_] += coefs_[k];
     return bound;
   }
   bool depends_on_state() const override { return true; }
   void evaluate(const double*, double* out, const LawContext& ctx) const override {
-    double s = 0;
-    for (std::size_t k = 0; k < index_.size(); ++k) s += coefs_[k] * ctx.x[index_[k]];
-    out[0] = -s;
+    const auto n = static_cast<Eigen::Index>(row_.size());
+    out[0] =
+        -Eigen::Map<const Eigen::VectorXd>(row_.data(), n).dot(Eigen::Map<const Eigen::VectorXd>(ctx.x + first_, n));
   }
   std::string describe(const std::vector<std::string>&) const override {
     std::string d;
@@ -43,7 +52,8 @@ class ShorteningRateLaw final : public Law {
  private:
   std::vector<std::string> names_;
   std::vector<double> coefs_;
-  std::vector<std::size_t> index_;
+  std::size_t first_ = 0;    // bound: the row's lowest state index ...
+  std::vector<double> row_;  // ... and its coefficients from there on
 };
 
 // value = fn(states) for states given by (element, port), one-port C's and field ports alike.

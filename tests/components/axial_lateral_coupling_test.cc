@@ -453,6 +453,103 @@ TEST(AxialLateralCoupling, EndPrestressHoldsAMultiSpanBhaWithBuoyedWeightAtRest)
   }
 }
 
+// Index of the state `name` ("q_<C>", "p_<I>", "q_<field>[k]": CompiledModel::state_name up to its blank).
+std::size_t state_named(const CompiledModel& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.physical_state_count(); ++i)
+    if (m.state_name(i).rfind(name + " ", 0) == 0) return i;
+  ADD_FAILURE() << "no state " << name;
+  return 0;
+}
+
+// int_a^b f by composite Simpson with 2n intervals.
+template <class F>
+double simpson(F&& f, double a, double b, int n = 2000) {
+  const double h = (b - a) / (2 * n);
+  double s = f(a) + f(b);
+  for (int i = 1; i < 2 * n; ++i) s += (i % 2 ? 4 : 2) * f(a + i * h);
+  return s * h / 3;
+}
+
+TEST(AxialLateralCoupling, EachRatioIsTheSegmentIntegralOfModeSlopeTimesDeflectionSlope) {
+  // Sine modes on the pinned collar, phi_n = sin(n pi x / L): the MTF between mode c and segment k has
+  // ratio -(G_k eta)_c = -int_k phi_c' w' dx, w' = sum_m phi_m' eta_m. Reference: that integral by
+  // Simpson's rule here. Flow side: with the axial nodes at rest and mode c alone moving (eta_c' = 1),
+  // q_k' is the ratio. Effort side: with every mode at rest, p_c' = -k_c eta_c + sum_k N_k int_k phi_c' w'.
+  const int N = 5, S = 3;
+  auto p = collar(1e5, N, S);
+  p["mud_density"] = 0.0;
+  Model model(p);
+  auto m = model.compile({});
+  const std::size_t n = m->state_size();
+  std::vector<double> x(n, 0.0), xd(n);
+  const double eta[N] = {0.03, -0.012, 0.007, 0.004, -0.0025};
+  for (int c = 1; c <= N; ++c) x[state_named(*m, "q_span.mode" + std::to_string(c) + ".stiffness")] = eta[c - 1];
+  const auto slope = [&](int mode, double s) { return mode * pi / kL * std::cos(mode * pi * s / kL); };
+  const auto w_slope = [&](double s) {
+    double w = 0;
+    for (int c = 1; c <= N; ++c) w += eta[c - 1] * slope(c, s);
+    return w;
+  };
+  const double h = kL / S;
+  // Segment k (from the top) spans x in [L - k h, L - (k - 1) h].
+  const auto integral = [&](int c, int k) {
+    return simpson([&](double s) { return slope(c, s) * w_slope(s); }, kL - k * h, kL - (k - 1) * h);
+  };
+  double largest = 0;
+  for (int c = 1; c <= N; ++c)
+    for (int k = 1; k <= S; ++k) largest = std::max(largest, std::fabs(integral(c, k)));
+  for (int c = 1; c <= N; ++c) {
+    auto xc = x;
+    xc[state_named(*m, "p_span.mode" + std::to_string(c) + ".mass")] = kM1;  // eta_c' = 1
+    m->derivatives(0, xc.data(), xd.data());
+    for (int k = 1; k <= S; ++k)
+      EXPECT_NEAR(xd[state_named(*m, "q_span.axial.k" + std::to_string(k))], -integral(c, k), 1e-12 * largest)
+          << "mode " << c << ", segment " << k;
+  }
+  const double q[S] = {2e-4, -1e-4, 3e-4}, K = kE * kA / h;
+  for (int k = 1; k <= S; ++k) x[state_named(*m, "q_span.axial.k" + std::to_string(k))] = q[k - 1];
+  m->derivatives(0, x.data(), xd.data());
+  for (int c = 1; c <= N; ++c) {
+    const double k_c = kL / 2 * kEI * std::pow(c * pi / kL, 4);
+    double ref = -k_c * eta[c - 1];
+    for (int k = 1; k <= S; ++k) ref += K * q[k - 1] * integral(c, k);
+    EXPECT_NEAR(xd[state_named(*m, "p_span.mode" + std::to_string(c) + ".mass")], ref, 1e-10 * std::fabs(ref))
+        << "mode " << c;
+  }
+}
+
+TEST(AxialLateralCoupling, TwoPlaneShorteningRateIsTheRateOfTheShorteningOutput) {
+  // FE modes, two planes: with the axial nodes at rest, sum_k q_k' = -d/dt sum_k s_k along the modal
+  // velocities. Reference: the 'shortening' output (1/2 eta^T G_k eta summed over the segments, its own
+  // dense product) by a central difference along eta', exact to rounding for a quadratic form.
+  const int N = 4, S = 3;
+  auto p = bha(0.0, N, S);
+  p["planes"] = 2.0;
+  Model model(p, {}, "MultiSpanBha");
+  auto m = model.compile({"shortening"});
+  const std::size_t n = m->state_size();
+  std::vector<double> x(n, 0.0), xd(n), y(1), rate(2 * N);
+  std::vector<std::size_t> eta(2 * N);
+  for (int j = 0; j < 2 * N; ++j) {
+    eta[j] = state_named(*m, "q_span.modes.stiffness[" + std::to_string(j + 1) + "]");
+    x[eta[j]] = 0.01 * std::cos(1.0 + 2.3 * j);
+    x[state_named(*m, "p_span." + std::string(j < N ? "x" : "y") + ".mode" + std::to_string(j % N + 1) + ".mass")] =
+        50 * std::sin(0.5 + 1.7 * j);
+  }
+  m->derivatives(0, x.data(), xd.data());
+  double rate_sum = 0;
+  for (int k = 1; k <= S; ++k) rate_sum += xd[state_named(*m, "q_span.axial.k" + std::to_string(k))];
+  const auto shortening_at = [&](double e) {
+    auto xs = x;
+    for (int j = 0; j < 2 * N; ++j) xs[eta[j]] += e * xd[eta[j]];
+    m->sample_outputs(0, xs.data(), y.data());
+    return y[0];
+  };
+  const double e = 1e-3, ref = (shortening_at(e) - shortening_at(-e)) / (2 * e);
+  ASSERT_GT(std::fabs(ref), 0.0);
+  EXPECT_NEAR(rate_sum, -ref, 1e-10 * std::fabs(ref));
+}
+
 TEST(AxialLateralCoupling, EquationsShowTheCouplingField) {
   auto p = collar(1e5, 2, 2);
   Model model(p);
