@@ -16,10 +16,12 @@ std::string coordinate_state_name(const LateralCoordinate& c) {
 // Ratio of the MTF between lateral coordinate c and segment k: r = -(G_k eta)_c = -ds_k/deta_c, the
 // dot product of row c of G_k with the coordinates. The compiled program evaluates it twice per RHS (the
 // MTF's flow and effort ops) for every coordinate of every segment: 2 x segments x planes x modes^2
-// terms per RHS, the coupling's whole cost. A plane's modal states are adjacent in x, so the row is
-// bound as a dense run of coefficients over [first, first + n) (zeros where G_k has none) and evaluated
-// as one contiguous dot product, without an index load per term. G_k is kept whole, not factored: its
-// rank is not low (docs/components/Bha.md, "Cost of the axial-lateral coupling").
+// terms per RHS, the coupling's whole cost. The row is bound as a dense run of coefficients from the
+// lowest to the highest state index it reads (zeros where G_k has none) and evaluated as one contiguous
+// dot product, without an index load per term: a plane's modes are adjacent states of the FE beams'
+// C-field, every other state (q between the p's) for ModalBeamSpan's one-port C's. G_k is kept whole:
+// a factor over the segment's Gauss points or its numerical rank would not be cheaper at 16-32 modes
+// (docs/components/Bha.md, "Cost of the axial-lateral coupling").
 class ShorteningRateLaw final : public Law {
  public:
   ShorteningRateLaw(std::vector<std::string> states, std::vector<double> coefs)
