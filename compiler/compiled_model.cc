@@ -277,8 +277,34 @@ const double* CompiledProgram::calc_slots(RunData& run, double t, const double* 
   return run.vars.data();
 }
 
+void CompiledProgram::run_probe_program(RunData& run, double t, const double* x) const {
+  double* v = run.vars.data();
+  const LawContext ctx{t, x, run.history.get()};
+  const std::uint32_t* idx = probe_idx_.data();
+  const double* coef = probe_coef_.data();
+  const LowRow* rows = probe_rows_.data();
+  std::uint32_t r = 0;
+  for (const LowStep& st : probe_steps_) {
+    for (; r < st.row_end; ++r) v[rows[r].target] = row_value(rows[r], idx, coef, x, v);
+    if (st.op != kNoOp)
+      run_nonlinear(ops_[st.op], run.op_law[st.op], v, ctx, arg_slots_.data(), arg_coefs_.data(), run.law_in.data(),
+                    run.law_out.data());
+  }
+}
+
+CompiledProgram::ProbeProgramStats CompiledProgram::probe_program_stats() const {
+  ProbeProgramStats st;
+  st.whole_op_program = probes_read_all_slots_;
+  if (st.whole_op_program) return st;
+  for (const auto& s : probe_steps_) st.nonlinear_ops += s.op != kNoOp;
+  st.rows = probe_rows_.size();
+  st.terms = probe_idx_.size();
+  return st;
+}
+
 void CompiledProgram::calc_outputs(RunData& run, double t, const double* x, double* out) const {
-  run_all_ops(run, t, x);
+  if (probes_read_all_slots_) run_all_ops(run, t, x);
+  else run_probe_program(run, t, x);
   const double* v = run.vars.data();
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const auto& p = probes_[k];
@@ -355,11 +381,15 @@ std::size_t ModelLayout::bond_of(const std::string& id, std::size_t port) const 
   return bonds[port];
 }
 
+std::size_t ModelLayout::looked_up(std::uint32_t slot) const {
+  if (looked_up_) looked_up_->push_back(slot);
+  return slot;
+}
 std::size_t ModelLayout::effort_slot(const std::string& id, std::size_t port) const {
-  return m_.effort_slot_[bond_of(id, port)];
+  return looked_up(m_.effort_slot_[bond_of(id, port)]);
 }
 std::size_t ModelLayout::flow_slot(const std::string& id, std::size_t port) const {
-  return m_.flow_slot_[bond_of(id, port)];
+  return looked_up(m_.flow_slot_[bond_of(id, port)]);
 }
 double ModelLayout::inward_sign(const std::string& id, std::size_t port) const {
   return m_.topology_.bond(bond_of(id, port)).to == *element(id) ? 1.0 : -1.0;

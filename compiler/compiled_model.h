@@ -70,6 +70,7 @@ class ModelLayout {
   // Index in x of an element's state (port k of a field). Throws std::invalid_argument.
   std::size_t state_index(const std::string& element_id, std::size_t port = 0) const;
   // Slots in RunView::vars of the effort / flow on an element's bond (one-port elements, or port k).
+  // The slots a probe's output looks up in bind() are the ones its output samples compute.
   std::size_t effort_slot(const std::string& element_id, std::size_t port = 0) const;
   std::size_t flow_slot(const std::string& element_id, std::size_t port = 0) const;
   // +1 when the bond of that port points into the element (flow read is the flow into it).
@@ -77,8 +78,13 @@ class ModelLayout {
   const ModelTopology& topology() const;
 
  private:
+  friend class CompiledProgram;
+  // The layout probes bind with: effort_slot() and flow_slot() append what they return to `looked_up`.
+  ModelLayout(const CompiledProgram& m, std::vector<std::uint32_t>& looked_up) : m_(m), looked_up_(&looked_up) {}
   std::size_t bond_of(const std::string& element_id, std::size_t port) const;
+  std::size_t looked_up(std::uint32_t slot) const;
   const CompiledProgram& m_;
+  std::vector<std::uint32_t>* looked_up_ = nullptr;
 };
 
 // What a stateful output remembers between output times (an impact count). One per run, made by
@@ -108,6 +114,11 @@ class OutputFunction {
   // Called once per output time, in time order, before value(): updates run.state.
   virtual void observe(const RunView& /*run*/) const {}
   virtual double value(const RunView& run) const = 0;
+  // At an output sample, RunView::vars holds the slots that bind() looked up (ModelLayout::effort_slot,
+  // flow_slot): only those are computed (the probe program); other slots hold whatever an earlier
+  // evaluation left. An output that reads vars at slots it did not look up returns false, and every
+  // slot is then computed before it (the whole op program, as calc_slots()).
+  virtual bool reads_only_looked_up_slots() const { return true; }
 };
 
 enum class ProbeQuantity { Effort, Flow, State, Power, Custom };
@@ -183,6 +194,13 @@ class CompiledProgram {
     std::size_t nonlinear_ops = 0, rows = 0, xdot_rows = 0, terms = 0;
   };
   LoweredStats lowered_stats() const;
+  // Size of the probe program of calc_outputs() (compiler/lowering.cc): the slice of the lowered program
+  // that the probes read, or the whole op program when an output reads slots it did not look up.
+  struct ProbeProgramStats {
+    bool whole_op_program = false;
+    std::size_t nonlinear_ops = 0, rows = 0, terms = 0;
+  };
+  ProbeProgramStats probe_program_stats() const;
   // CPU time of the compiling thread in compile() (benchmarks: build vs compile cost).
   double compile_cpu_seconds() const { return compile_cpu_seconds_; }
   // C source of the lowered program (defined in compiler/codegen.cc).
@@ -202,7 +220,8 @@ class CompiledProgram {
   void force_event_side(RunData& run, std::size_t k, int side) const;
   std::string event_name(std::size_t k) const;  // "S: x >= 1" (element and switch)
   bool calc_analytic_jacobian(RunData& run, double t, const double* x, double* J) const;
-  // One output sample: runs the program, lets stateful outputs observe, writes probe values.
+  // One output sample: runs the probe program (what the probes read), lets stateful outputs observe,
+  // writes probe values.
   void calc_outputs(RunData& run, double t, const double* x, double* out) const;
   // Runs every op at (t, x) and returns run.vars: every effort and flow slot (for outputs read
   // outside a run, e.g. reactions at a static state).
@@ -256,6 +275,8 @@ class CompiledProgram {
   // The lowered program (derivatives(), event_functions()): only what x' and the event laws need.
   // Fills the inputs of every nonlinear op (and the audit slots) in run.vars, and x' if xdot is given.
   void run_lowered(RunData& run, double t, const double* x, double* xdot) const;
+  // The probe program: fills in run.vars the slots the probes read (probe_reads_).
+  void run_probe_program(RunData& run, double t, const double* x) const;
 
   ModelTopology topology_;
   CausalAssignment causality_;
@@ -319,6 +340,17 @@ class CompiledProgram {
   // fixed-width rows (row r: idx/coef[r*W .. r*W+W)); width 0: CSR rows (ptr). Assigning blocks come
   // first, then the adding ones (the nonlinear parts of rows that also read x).
   std::vector<XdotBlock> xd_blocks_;
+
+  // ---- probe program (built by compiler/lowering.cc) ----
+  // The slots the probes read (Effort/Flow/Power slots, the slots custom outputs looked up) and, in
+  // the steps/rows of the lowered program's form, what computes them: the lowered program's rows and
+  // nonlinear ops they depend on, then rows for probe slots the lowered program never materialises.
+  std::vector<std::uint32_t> probe_reads_;
+  bool probes_read_all_slots_ = false;  // an output reads slots it did not look up: run_all_ops instead
+  std::vector<LowRow> probe_rows_;
+  std::vector<LowStep> probe_steps_;
+  std::vector<std::uint32_t> probe_idx_;
+  std::vector<double> probe_coef_;
 };
 
 // Everything one run of a CompiledProgram writes (MuJoCo's mjData): the variable slots, law and
@@ -406,7 +438,7 @@ class CompiledModel final : public OdeSystem {
   void use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs);
   bool uses_generated_rhs() const { return run_.generated_fn != nullptr; }
 
-  // One output sample: runs the program, lets stateful outputs observe, writes probe values.
+  // One output sample: runs the probe program, lets stateful outputs observe, writes probe values.
   void sample_outputs(double t, const double* x, double* out) { program_->calc_outputs(run_, t, x, out); }
   const double* calc_slots(double t, const double* x) { return program_->calc_slots(run_, t, x); }
   EnergyAudit energy_audit(double t, const double* x) const { return program_->calc_energy_audit(run_, t, x); }

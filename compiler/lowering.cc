@@ -2,7 +2,8 @@
 // (CompiledProgram's low_rows_, low_steps_, xd_blocks_). Symbolic forward substitution over the
 // ordered ops: each linearly computed slot gets its expression in bases (states: slot < n_states,
 // read from x; nonlinear op outputs and materialised slots: read from the run's vars). Nonlinear ops
-// read materialised slots; x' is a sparse product.
+// read materialised slots; x' is a sparse product. Last, the probe program of calc_outputs(): the
+// slice of that program the probes read.
 #include "compiler/lowering.h"
 
 #include <algorithm>
@@ -181,6 +182,7 @@ class ProgramLowering {
     }
     // Assigning blocks before adding ones.
     std::stable_partition(m_.xd_blocks_.begin(), m_.xd_blocks_.end(), [](const auto& b) { return !b.add; });
+    if (!m_.probes_read_all_slots_) slice_for_probes();
     std::vector<Expr>().swap(expr_);
   }
 
@@ -253,6 +255,106 @@ class ProgramLowering {
     return r;
   }
   void push_step(std::uint32_t op) { m_.low_steps_.push_back({static_cast<std::uint32_t>(m_.low_rows_.size()), op}); }
+
+  // The probe program: the dependency closure of the probe slots in the lowered program. A probe slot
+  // is a state (copied from x), a nonlinear op's output, or a linear combination of such bases and
+  // materialised slots; walking the lowered program backwards keeps the rows and ops that compute a
+  // needed slot and marks what they read. Probe slots (and materialised slots only they read) that the
+  // lowered program never computes get rows of their own at the end.
+  void slice_for_probes() {
+    const std::size_t ns = m_.n_states_, nslots = m_.slot_names_.size();
+    std::vector<std::uint8_t> needed(nslots, 0), done(nslots, 0);
+    std::vector<CompiledProgram::LowRow> tail;
+    std::vector<std::uint32_t> tail_idx;
+    std::vector<double> tail_coef;
+    auto append = [](const Expr& e, std::uint32_t target, std::vector<CompiledProgram::LowRow>& rows,
+                     std::vector<std::uint32_t>& idx, std::vector<double>& coef, std::uint32_t ns32) {
+      CompiledProgram::LowRow r{target, static_cast<std::uint32_t>(idx.size()), 0, 0};
+      for (const bool from_x : {true, false})
+        for (const auto& [b, c] : e)
+          if ((b < ns32) == from_x) {
+            idx.push_back(b);
+            coef.push_back(c);
+          }
+      r.mid = r.begin;
+      while (r.mid < idx.size() && idx[r.mid] < ns32) ++r.mid;
+      r.end = static_cast<std::uint32_t>(idx.size());
+      rows.push_back(r);
+    };
+    const auto ns32 = static_cast<std::uint32_t>(ns);
+    // A slot the probes read, after the lowered program: recursion depth is bounded by the chain of
+    // materialised slots (each row's bases were computed before it).
+    auto require = [&](auto&& self, std::uint32_t s) -> void {
+      if (done[s]) return;
+      done[s] = 1;
+      if (s < ns) {
+        append(Expr{{s, 1.0}}, s, tail, tail_idx, tail_coef, ns32);
+      } else if (state_[s] == kBase && (!mat_[s] || emitted_[s])) {
+        needed[s] = 1;  // an op output, or a materialised slot the lowered program computes
+      } else if (state_[s] != kUnset) {
+        for (const auto& [b, c] : expr_[s])
+          if (b >= ns) self(self, b);
+        append(expr_[s], s, tail, tail_idx, tail_coef, ns32);
+      }
+    };
+    for (const auto s : m_.probe_reads_) require(require, s);
+    // Backwards over the lowered program: a step is rows [previous row_end, row_end) then its op.
+    const auto& steps = m_.low_steps_;
+    const auto& rows = m_.low_rows_;
+    std::vector<std::uint8_t> keep_op(steps.size(), 0), keep_row(rows.size(), 0);
+    for (std::size_t i = steps.size(); i-- > 0;) {
+      const std::uint32_t op = steps[i].op;
+      if (op != CompiledProgram::kNoOp && writes_needed(m_.ops_[op], needed)) {
+        keep_op[i] = 1;
+        mark_inputs(m_.ops_[op], needed);
+      }
+      const std::uint32_t row_begin = i ? steps[i - 1].row_end : 0;
+      for (std::uint32_t r = steps[i].row_end; r-- > row_begin;) {
+        if (!needed[rows[r].target]) continue;
+        keep_row[r] = 1;
+        for (std::uint32_t k = rows[r].mid; k < rows[r].end; ++k) needed[m_.low_idx_[k]] = 1;
+      }
+    }
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const std::uint32_t row_begin = i ? steps[i - 1].row_end : 0;
+      for (std::uint32_t r = row_begin; r < steps[i].row_end; ++r) {
+        if (!keep_row[r]) continue;
+        CompiledProgram::LowRow row = rows[r];
+        const auto shift = static_cast<std::int64_t>(m_.probe_idx_.size()) - row.begin;
+        m_.probe_idx_.insert(m_.probe_idx_.end(), m_.low_idx_.begin() + row.begin, m_.low_idx_.begin() + row.end);
+        m_.probe_coef_.insert(m_.probe_coef_.end(), m_.low_coef_.begin() + row.begin, m_.low_coef_.begin() + row.end);
+        row.begin = static_cast<std::uint32_t>(row.begin + shift);
+        row.mid = static_cast<std::uint32_t>(row.mid + shift);
+        row.end = static_cast<std::uint32_t>(row.end + shift);
+        m_.probe_rows_.push_back(row);
+      }
+      if (keep_op[i]) m_.probe_steps_.push_back({static_cast<std::uint32_t>(m_.probe_rows_.size()), steps[i].op});
+    }
+    const auto offset = static_cast<std::uint32_t>(m_.probe_idx_.size());
+    for (auto r : tail) {
+      r.begin += offset;
+      r.mid += offset;
+      r.end += offset;
+      m_.probe_rows_.push_back(r);
+    }
+    m_.probe_idx_.insert(m_.probe_idx_.end(), tail_idx.begin(), tail_idx.end());
+    m_.probe_coef_.insert(m_.probe_coef_.end(), tail_coef.begin(), tail_coef.end());
+    m_.probe_steps_.push_back({static_cast<std::uint32_t>(m_.probe_rows_.size()), CompiledProgram::kNoOp});
+  }
+  // Whether a nonlinear op writes a needed slot, and marking the slots it reads.
+  bool writes_needed(const Op& op, const std::vector<std::uint8_t>& needed) const {
+    if (op.kind != OpKind::LawN) return needed[op.out];
+    for (std::uint32_t j = 0; j < op.arg_count; ++j)
+      if (needed[m_.arg_slots_[op.arg_begin + op.arg_count + j]]) return true;
+    return false;
+  }
+  void mark_inputs(const Op& op, std::vector<std::uint8_t>& needed) const {
+    if (op.kind == OpKind::LawN) {
+      for (std::uint32_t j = 0; j < op.arg_count; ++j) needed[m_.arg_slots_[op.arg_begin + j]] = 1;
+    } else if (op.kind != OpKind::Source) {
+      needed[op.in] = 1;
+    }
+  }
 
   std::vector<std::uint8_t> state_, mat_, emitted_, in_acc_;
   std::vector<Expr> expr_;

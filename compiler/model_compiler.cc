@@ -73,8 +73,6 @@ class ModelCompiler {
     throw_if_cancelled("equation compilation");
     make_derivatives_and_audit();
     bind();
-    throw_if_cancelled("equation lowering");
-    lower_program(m_);
   }
 
  private:
@@ -705,14 +703,16 @@ std::shared_ptr<const CompiledProgram> CompiledProgram::compile(BondGraph graph,
   const double cpu0 = cpu_now();
   std::shared_ptr<CompiledProgram> m(new CompiledProgram());
   ModelCompiler(*m, graph, options).run();
-  // Probes: resolve what each reads.
-  ModelLayout layout(*m);
+  // Probes: resolve what each reads (the custom outputs' slots: those they look up in bind()).
+  std::vector<std::uint32_t>& reads = m->probe_reads_;
+  const ModelLayout layout(*m, reads);
   for (auto& p : probes) {
     ProbeSlot slot;
     try {
       if (p.quantity == ProbeQuantity::Custom) {
         if (!p.custom) throw std::invalid_argument("custom probe without an output function");
         p.custom->bind(layout);
+        if (!p.custom->reads_only_looked_up_slots()) m->probes_read_all_slots_ = true;
       } else {
         const auto e = layout.element(p.element);
         if (!e) throw std::invalid_argument("unknown element '" + p.element + "'");
@@ -746,9 +746,16 @@ std::shared_ptr<const CompiledProgram> CompiledProgram::compile(BondGraph graph,
     } catch (const std::invalid_argument& ex) {
       throw ModelError(p.where, "probe '" + p.name + "': " + ex.what());
     }
+    if (p.quantity == ProbeQuantity::Effort || p.quantity == ProbeQuantity::Flow) reads.push_back(slot.a);
+    if (p.quantity == ProbeQuantity::Power) reads.insert(reads.end(), {slot.a, slot.b});
     m->probe_slots_.push_back(slot);
   }
   m->probes_ = std::move(probes);
+  std::sort(reads.begin(), reads.end());
+  reads.erase(std::unique(reads.begin(), reads.end()), reads.end());
+  // Lowered last: the probe program is the slice of the lowered program that the probes read.
+  throw_if_cancelled("equation lowering");
+  lower_program(*m);
   m->stored0_ = m->calc_stored_energy(RunData(*m), 0.0, m->x0_.data());
   m->compile_cpu_seconds_ = cpu_now() - cpu0;
   return m;
