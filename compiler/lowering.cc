@@ -264,37 +264,36 @@ class ProgramLowering {
   void slice_for_probes() {
     const std::size_t ns = m_.n_states_, nslots = m_.slot_names_.size();
     std::vector<std::uint8_t> needed(nslots, 0), done(nslots, 0);
+    // Rows after the lowered program's part: target = sum over the states (from x), then the rest.
     std::vector<CompiledProgram::LowRow> tail;
     std::vector<std::uint32_t> tail_idx;
     std::vector<double> tail_coef;
-    auto append = [](const Expr& e, std::uint32_t target, std::vector<CompiledProgram::LowRow>& rows,
-                     std::vector<std::uint32_t>& idx, std::vector<double>& coef, std::uint32_t ns32) {
-      CompiledProgram::LowRow r{target, static_cast<std::uint32_t>(idx.size()), 0, 0};
+    auto append_tail = [&](const Expr& e, std::uint32_t target) {
+      CompiledProgram::LowRow r{target, static_cast<std::uint32_t>(tail_idx.size()), 0, 0};
       for (const bool from_x : {true, false})
         for (const auto& [b, c] : e)
-          if ((b < ns32) == from_x) {
-            idx.push_back(b);
-            coef.push_back(c);
+          if ((b < ns) == from_x) {
+            tail_idx.push_back(b);
+            tail_coef.push_back(c);
           }
       r.mid = r.begin;
-      while (r.mid < idx.size() && idx[r.mid] < ns32) ++r.mid;
-      r.end = static_cast<std::uint32_t>(idx.size());
-      rows.push_back(r);
+      while (r.mid < tail_idx.size() && tail_idx[r.mid] < ns) ++r.mid;
+      r.end = static_cast<std::uint32_t>(tail_idx.size());
+      tail.push_back(r);
     };
-    const auto ns32 = static_cast<std::uint32_t>(ns);
     // A slot the probes read, after the lowered program: recursion depth is bounded by the chain of
     // materialised slots (each row's bases were computed before it).
     auto require = [&](auto&& self, std::uint32_t s) -> void {
       if (done[s]) return;
       done[s] = 1;
       if (s < ns) {
-        append(Expr{{s, 1.0}}, s, tail, tail_idx, tail_coef, ns32);
+        append_tail(Expr{{s, 1.0}}, s);
       } else if (state_[s] == kBase && (!mat_[s] || emitted_[s])) {
         needed[s] = 1;  // an op output, or a materialised slot the lowered program computes
       } else if (state_[s] != kUnset) {
         for (const auto& [b, c] : expr_[s])
           if (b >= ns) self(self, b);
-        append(expr_[s], s, tail, tail_idx, tail_coef, ns32);
+        append_tail(expr_[s], s);
       }
     };
     for (const auto s : m_.probe_reads_) require(require, s);
