@@ -18,6 +18,7 @@
 #include "components/axial_lateral_coupling.h"
 #include "components/beam_fe.h"
 #include "components/component.h"
+#include "components/modal_field_binding.h"
 #include "components/mud_drag.h"
 
 namespace drillbond::components {
@@ -104,9 +105,7 @@ class Bha final : public Component {
   double bit_force() const { return bit_force_; }
   double bit_force_order() const { return bit_force_order_; }
 
-  std::string mode_junction(std::size_t plane, std::size_t n) const {
-    return id() + (plane ? ".y" : ".x") + ".mode" + std::to_string(n);
-  }
+  std::string mode_junction(std::size_t plane, std::size_t n) const { return modal_junction_id(id(), plane, n); }
   std::string mass_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".mass"; }
   std::string stiffness_element(std::size_t plane, std::size_t n) const {
     return mode_junction(plane, n) + ".stiffness";
@@ -121,9 +120,7 @@ class Bha final : public Component {
   // displacements and the end-slope torque part Se sources, as MultiSpanBha (components/modal_torque.h).
   double torque() const { return torque_; }
   bool torque_coupled() const { return torque_w_.size() > 0; }
-  std::string field_element() const { return id() + ".modes.stiffness"; }
-  std::string torque_source(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".torque"; }
-  std::string mud_drag_element() const { return id() + ".mud_drag"; }  // R-field over all modal velocities
+  std::string field_element() const { return modal_stiffness_field_id(id()); }
   // With axial DOFs (axial_segments > 0, components/axial_lateral_coupling.h) the modal displacements
   // are a C-field too, as MultiSpanBha's: the axial load acts through the coupling field.
   const AxialLateralCoupling* axial() const { return axial_ ? &*axial_ : nullptr; }

@@ -287,33 +287,14 @@ void MultiSpanBha::build(const BuildContext& ctx) {
         g.add_bond(mode_junction(pl, n), damping_element(pl, n), where());
       }
     }
+  const ModalJunctions fields{id(), where(), planes_, n_modes_};
   if (field_stiffness()) {
-    const auto N = static_cast<Eigen::Index>(n_modes_), P = static_cast<Eigen::Index>(planes_);
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(P * N, P * N);
+    // With axial DOFs the prestress's geometric share is in K: the coupling field takes it away at t = 0.
     std::vector<double> q0(planes_ * n_modes_, 0.0);
-    for (Eigen::Index pl = 0; pl < P; ++pl) {
-      for (Eigen::Index n = 0; n < N; ++n) K(pl * N + n, pl * N + n) = k_[static_cast<std::size_t>(n)];
-      // With axial DOFs the prestress's geometric stiffness comes back through the coupling field at t = 0.
-      if (axial_) K.block(pl * N, pl * N, N, N) += axial_geometric_;
-    }
-    if (coupled_) {
-      K.topRightCorner(N, N) = torque_w_;
-      K.bottomLeftCorner(N, N) = -torque_w_;
-    }
     if (initial_mode_ <= n_modes_) q0[initial_mode_ - 1] = eta0_;
-    element(field_element(), ElementKind::CField, std::make_shared<MatrixFieldLaw>(K), q0);
-    for (std::size_t pl = 0; pl < planes_; ++pl)
-      for (std::size_t n = 1; n <= n_modes_; ++n) g.add_bond(mode_junction(pl, n), field_element(), where());
-    add_torque_end_sources(
-        g, torque_s_, field_element(), id(), where(),
-        [this](std::size_t pl, std::size_t n) { return mode_junction(pl, n); },
-        [this](std::size_t pl, std::size_t n) { return torque_source(pl, n); });
+    bind_modal_stiffness_field(g, fields, {k_, axial_geometric_, torque_w_, torque_s_, std::move(q0)});
   }
-  if (mud_drag_) {
-    element(mud_drag_element(), ElementKind::RField, mud_drag_);
-    for (std::size_t pl = 0; pl < planes_; ++pl)
-      for (std::size_t n = 1; n <= n_modes_; ++n) g.add_bond(mode_junction(pl, n), mud_drag_element(), where());
-  }
+  bind_mud_drag_field(g, fields, mud_drag_);
   for (const auto& p : points_)
     for (std::size_t pl = 0; pl < planes_; ++pl) {
       if (!ctx.connected(p.name + (pl ? ".y" : ".x")) && !(planes_ == 1 && ctx.connected(p.name))) continue;

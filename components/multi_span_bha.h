@@ -12,6 +12,7 @@
 #include "components/axial_lateral_coupling.h"
 #include "components/beam_fe.h"
 #include "components/component.h"
+#include "components/modal_field_binding.h"
 #include "components/mud_drag.h"
 
 namespace drillbond::components {
@@ -42,20 +43,16 @@ class MultiSpanBha final : public Component {
   double axial_force(double s) const;  // N_eff used, tension positive
 
   // Element ids; plane 0 = x, 1 = y.
-  std::string mode_junction(std::size_t plane, std::size_t n) const {
-    return id() + (plane ? ".y" : ".x") + ".mode" + std::to_string(n);
-  }
+  std::string mode_junction(std::size_t plane, std::size_t n) const { return modal_junction_id(id(), plane, n); }
   std::string mass_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".mass"; }
   std::string stiffness_element(std::size_t plane, std::size_t n) const {
     return mode_junction(plane, n) + ".stiffness";
   }
   std::string damping_element(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".damping"; }
-  std::string mud_drag_element() const { return id() + ".mud_drag"; }  // R-field over all modal velocities
   // With torque != 0 (planes = 2) the 2 x modes one-port C's are replaced by one C-field over all
   // modal displacements (ports x1..xN, y1..yN) and the end-slope torque part by Se sources.
   bool torque_coupled() const { return coupled_; }
-  std::string field_element() const { return id() + ".modes.stiffness"; }
-  std::string torque_source(std::size_t plane, std::size_t n) const { return mode_junction(plane, n) + ".torque"; }
+  std::string field_element() const { return modal_stiffness_field_id(id()); }
   // With axial DOFs (axial_segments > 0) the modal displacements are a C-field too: its stiffness is
   // the unloaded one, Phi^T K_E Phi (the axial load acts through the coupling field).
   const AxialLateralCoupling* axial() const { return axial_ ? &*axial_ : nullptr; }
