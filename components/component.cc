@@ -187,7 +187,93 @@ std::optional<PortEnd> Wiring::end_of(const End& e, const BondGraph& graph,
   return std::nullopt;
 }
 
+namespace {
+// A model's own element (not a component's) that carries one motion on all its bonds: junctions and
+// one-ports. TF, GY and fields may join different domains (a radius turns rotation into sliding).
+std::optional<std::size_t> one_motion_element(const BondGraph& graph, const std::string& id) {
+  const auto index = graph.find(id);
+  if (!index) return std::nullopt;
+  const Element& e = graph.element(*index);
+  if (!e.origin.empty() || is_two_port(e.kind) || e.kind == ElementKind::CField || e.kind == ElementKind::IField ||
+      e.kind == ElementKind::RField)
+    return std::nullopt;
+  return index;
+}
+}  // namespace
+
+void Wiring::check_domains_at_plain_elements(const BondGraph& graph, const std::vector<ElementPair>& pending) const {
+  // Bonds not in the graph yet: the model's raw <bond>s and its plain-to-plain connections.
+  std::map<std::string, std::vector<std::string>> later;
+  const auto join = [&later](const std::string& a, const std::string& b) {
+    later[a].push_back(b);
+    later[b].push_back(a);
+  };
+  for (const auto& [a, b] : pending) join(a, b);
+  for (const auto& c : connections_)
+    if (!c.from.component && !c.to.component) join(c.from.element, c.to.element);
+  // The first component port met on each group of plain elements that carry one motion.
+  struct FirstPort {
+    const Connection* connection;
+    const End* port;
+    std::string element;
+  };
+  std::map<std::string, std::size_t> group_of;
+  std::vector<FirstPort> first;
+  const auto group = [&](const std::string& start) -> std::optional<std::size_t> {
+    if (const auto it = group_of.find(start); it != group_of.end()) return it->second;
+    if (!one_motion_element(graph, start)) return std::nullopt;
+    const std::size_t g = first.size();
+    first.push_back({nullptr, nullptr, {}});
+    std::vector<std::string> todo{start};
+    group_of[start] = g;
+    while (!todo.empty()) {
+      const std::string id = todo.back();
+      todo.pop_back();
+      std::vector<std::string> next;
+      for (const auto b : graph.bonds_of(*graph.find(id))) {
+        const auto& bond = graph.bond(b);
+        next.push_back(graph.element(bond.from).id == id ? graph.element(bond.to).id : graph.element(bond.from).id);
+      }
+      if (const auto it = later.find(id); it != later.end())
+        next.insert(next.end(), it->second.begin(), it->second.end());
+      for (const auto& n : next)
+        if (!group_of.count(n) && one_motion_element(graph, n)) {
+          group_of[n] = g;
+          todo.push_back(n);
+        }
+    }
+    return g;
+  };
+  for (const auto& c : connections_) {
+    if (!c.from.component == !c.to.component) continue;
+    const End& port = c.from.component ? c.from : c.to;
+    const End& plain = c.from.component ? c.to : c.from;
+    const auto* info =
+        ports_.count({port.component, port.port}) ? ports_.at({port.component, port.port}).info : nullptr;
+    const auto g = group(plain.element);
+    if (!info || !g) continue;
+    FirstPort& seen = first[*g];
+    if (!seen.port) {
+      seen = {&c, &port, plain.element};
+      continue;
+    }
+    const PortInfo* seen_info = ports_.at({seen.port->component, seen.port->port}).info;
+    if (seen_info->domain == info->domain) continue;
+    const bool same = seen.element == plain.element;
+    const std::string where_elements = same ? "element '" + plain.element + "' already carries"
+                                            : "elements '" + seen.element + "' and '" + plain.element +
+                                                  "' (joined by bonds through junctions) already carry";
+    throw ModelError(c.where, "connect '" + port.component->id() + "." + port.port + "' (" +
+                                  port_domain_name(info->domain) + ") to '" + plain.element + "': " + where_elements +
+                                  " the " + port_domain_name(seen_info->domain) + " motion of '" +
+                                  seen.port->component->id() + "." + seen.port->port + "' (connected at " +
+                                  seen.connection->where.str() +
+                                  "); one junction carries one motion: put a TF or GY between them to convert");
+  }
+}
+
 void Wiring::resolve(const BondGraph& graph, const std::vector<ElementPair>& pending_bonds) {
+  check_domains_at_plain_elements(graph, pending_bonds);
   const auto settle = [&] {
     for (bool changed = true; changed;) {
       changed = false;

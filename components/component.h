@@ -219,6 +219,8 @@ class Wiring {
   // Both ends of one connection. Throws ModelError when two component ports cannot meet (axial
   // against lateral); `where` is the connection's location.
   void connect(const End& from, const End& to, const SourceLocation& where = {});
+  // Refuses component ports of different domains on one plain element, or on plain elements joined by
+  // bonds through junctions and one-ports (they carry one motion; a TF, GY or field may convert).
   // Resolves Either ports from their peers (a flow source, an inertia or a mass-like port makes
   // them spring-like; a force source or a spring-like port mass-like; rod end to rod end: the
   // `from` end mass-like), then initial displacements; refuses two axial ports of the same end
@@ -241,6 +243,7 @@ class Wiring {
     std::size_t count = 0;
   };
   PortState& state(const End& e);
+  void check_domains_at_plain_elements(const BondGraph& graph, const std::vector<ElementPair>& pending) const;
   BuildContext make_context(const Component& component, BondGraph* graph) const;
   std::optional<PortEnd> end_of(const End& e, const BondGraph& graph, const std::vector<ElementPair>& pending) const;
   std::vector<Connection> connections_;

@@ -483,8 +483,17 @@ class Builder {
       std::optional<End> from, to;
       errors_.attempt([&] { from = resolve(s, c.from, "from", wiring); });
       errors_.attempt([&] { to = resolve(s, c.to, "to", wiring); });
-      if (from && to && errors_.attempt([&] { wiring.connect(wired(*from), wired(*to), c.where); }))
-        connections.push_back({*from, *to, c.where});
+      if (from && to) {
+        if (errors_.attempt([&] { wiring.connect(wired(*from), wired(*to), c.where); }))
+          connections.push_back({*from, *to, c.where});
+      } else if (from || to) {
+        // The other end is at fault (reported already) or names what did not build: the live end still
+        // counts as connected, so that its component does not report the port unconnected as well. It
+        // gets no bond and nothing is compiled, as an error stands.
+        const components::Wiring::End unbuilt = components::Wiring::plain("");
+        if (from && from->component) wiring.connect(wired(*from), unbuilt, c.where);
+        if (to && to->component) wiring.connect(unbuilt, wired(*to), c.where);
+      }
     }
     for (const auto& c : connections)
       if (c.from.component && c.to.component)

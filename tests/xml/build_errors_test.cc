@@ -85,6 +85,111 @@ TEST(BuildErrors, OneErrorIsThrownAsItself) {
   }
 }
 
+// A Bha and an AxialRod with a bad parameter each, a RadialContact and a HoistingSpring connected to
+// them, and an independent bad element. With NM, L and CK at good values the same file builds.
+const char* kFailedComponentsWithPeers = R"(<model name="m">
+  <parameter name="NM" value="-3"/>
+  <parameter name="L" value="-1"/>
+  <parameter name="CK" value="-1"/>
+  <component id="bha" type="Bha" wob="100e3" modes="NM" planes="2" element_length="0.5">
+    <bit diameter="12-1/4 in" condition="pinned"/>
+    <section name="collar" length="10" outer_diameter="8 in" inner_diameter="0.0714"/>
+    <top condition="pinned"/>
+    <point name="s1" x="5"/>
+  </component>
+  <component id="wall" type="RadialContact" clearance="0.05" stiffness="5e9" collar_radius="0.1016"/>
+  <connect from="bha.s1.x" to="wall.x"/>
+  <connect from="bha.s1.y" to="wall.y"/>
+  <component id="rod" type="AxialRod" length="L" outer_diameter="0.127" inner_diameter="0.1086"/>
+  <component id="hook" type="HoistingSpring" stiffness="1e6"/>
+  <connect from="hook.port" to="rod.top"/>
+  <element id="k" type="C" compliance="CK"/>
+  <element id="m" type="I" inertance="1"/>
+  <element id="j" type="1"/>
+  <bond from="j" to="k"/>
+  <bond from="j" to="m"/>
+</model>)";
+
+TEST(BuildErrors, AFailedComponentIsReportedOnceNotAgainAsUnconnectedPortsOfItsPeers) {
+  const auto errors = errors_of(kFailedComponentsWithPeers);
+  ASSERT_EQ(errors.size(), 3u) << "wall and hook do not report their ports unconnected";
+  EXPECT_EQ(errors[0].first, 5);
+  EXPECT_TRUE(contains(errors[0].second, "component 'bha' (Bha): parameter 'modes' = -3 must be >= 1"))
+      << errors[0].second;
+  EXPECT_EQ(errors[1].first, 14);
+  EXPECT_TRUE(contains(errors[1].second, "component 'rod' (AxialRod): parameter 'length'")) << errors[1].second;
+  EXPECT_EQ(errors[2].first, 17);
+  EXPECT_TRUE(contains(errors[2].second, "element 'k': compliance must be > 0")) << errors[2].second;
+  for (const auto& [line, message] : errors) EXPECT_FALSE(contains(message, "not connected")) << message;
+  // The suppressed errors were consequences only: with good values nothing is left to report.
+  BuildOptions good;
+  good.overrides = {{"NM", 4}, {"L", 100}, {"CK", 1e-3}};
+  EXPECT_EQ(errors_of(kFailedComponentsWithPeers, good).size(), 0u);
+}
+
+TEST(BuildErrors, AConnectionWithOneBadEndIsReportedOnceNotAgainByTheComponentAtTheOtherEnd) {
+  const std::string model = R"(<model name="m">
+  <component id="hook" type="HoistingSpring" stiffness="1e6"/>
+  <connect from="hook.port" to="rood.top"/>
+  <component id="wall" type="RadialContact" clearance="0.05" stiffness="5e9"/>
+</model>)";
+  const auto errors = errors_of(model);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].first, 3);
+  EXPECT_TRUE(contains(errors[0].second, "connect to 'rood.top': no component port or element of that name"))
+      << errors[0].second;
+  // The contact connected nowhere is an error of its own, still reported.
+  EXPECT_EQ(errors[1].first, 4);
+  EXPECT_TRUE(contains(errors[1].second, "component 'wall': port 'x' is not connected")) << errors[1].second;
+}
+
+// A top drive's rotation and a hoisting spring's axial motion on plain junctions: on one, on two joined
+// through a 0-junction, or on two joined through a TF (a conversion, as a pinion on a rack).
+std::string top_drive_and_hook(const std::string& link) {
+  return R"(<model name="m">
+  <component id="td" type="TopDrive" inertia="500" kp="3000" rpm="60"/>
+  <component id="hook" type="HoistingSpring" stiffness="1e6"/>
+  <element id="j1" type="1"/>
+  <element id="j2" type="1"/>
+  )" + link +
+         R"(
+  <bond from="j1" to="link"/>
+  <bond from="link" to="j2"/>
+  <connect from="td.string" to="j1"/>
+  <connect from="j2" to="hook.port"/>
+</model>)";
+}
+
+TEST(BuildErrors, ARotationalPortAndAnAxialPortOnOnePlainJunctionAreRefusedNamingBothEnds) {
+  const std::string model = R"(<model name="m">
+  <component id="td" type="TopDrive" inertia="500" kp="3000" rpm="60"/>
+  <component id="hook" type="HoistingSpring" stiffness="1e6"/>
+  <element id="j1" type="1"/>
+  <connect from="td.string" to="j1"/>
+  <connect from="j1" to="hook.port"/>
+</model>)";
+  const auto errors = errors_of(model);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].first, 6);
+  EXPECT_EQ(errors[0].second,
+            "connect 'hook.port' (axial) to 'j1': element 'j1' already carries the rotational motion of 'td.string' "
+            "(connected at m.xml:5); one junction carries one motion: put a TF or GY between them to convert");
+}
+
+TEST(BuildErrors, ARotationalPortAndAnAxialPortOnJunctionsJoinedByABondAreRefused) {
+  const auto errors = errors_of(top_drive_and_hook(R"(<element id="link" type="0"/>)"));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].first, 10);
+  EXPECT_TRUE(contains(errors[0].second,
+                       "connect 'hook.port' (axial) to 'j2': elements 'j1' and 'j2' (joined by "
+                       "bonds through junctions) already carry the rotational motion of 'td.string'"))
+      << errors[0].second;
+}
+
+TEST(BuildErrors, ARotationalPortAndAnAxialPortJoinedThroughATransformerBuild) {
+  EXPECT_TRUE(errors_of(top_drive_and_hook(R"(<element id="link" type="TF" ratio="0.1"/>)")).empty());
+}
+
 // Two efforts imposed on one 0-junction: a causal conflict that only compile finds.
 const char* kConflictingSources = R"(<model name="m">
   <element id="e1" type="Se" value="1"/>
