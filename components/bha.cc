@@ -401,6 +401,11 @@ std::optional<double> Bha::port_position(const std::string& port) const {
   return std::nullopt;
 }
 
+bool Bha::blade_friction_output(const BhaLayout::Stabilizer* st, const std::string& output) const {
+  if (!st || st->pinned || planes_ != 2) return false;
+  return output == "friction_force" || (output == "friction_torque" && spin_connected_);
+}
+
 const BhaLayout::Stabilizer* Bha::find_stabilizer(const std::string& name) const {
   for (const auto& s : layout_.stabilizers)
     if (s.name == name) return &s;
@@ -575,15 +580,18 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
           return std::hypot(u, v);
         });
       }
-      if (const auto* st = find_stabilizer(head);
-          st && st->friction > 0 && spin_connected_ && (rest == "friction_force" || rest == "friction_torque")) {
+      const auto* st = find_stabilizer(head);
+      // The friction outputs exist by structure (a contact stabilizer, two planes; the torque with spin
+      // connected), not by value: with friction 0 (a sweep that starts there) there is no field and they read 0.
+      if (blade_friction_output(st, rest) && st->friction == 0) return std::make_shared<ConstantOutput>(0.0);
+      if (blade_friction_output(st, rest) && spin_connected_) {
         // The friction fields' third efforts are the torques F_t r_b: their sum, or minus it over r_b
         // for the wall's tangential force on the blades along t.
         std::vector<std::string> fields;
         for (const auto& contact : st->contacts()) fields.push_back(friction_element(contact.first));
         return std::make_shared<BhaBladeTorqueSum>(fields, rest == "friction_torque" ? 1.0 : -2.0 / st->blade_diameter);
       }
-      if (const auto* st = find_stabilizer(head); st && st->friction > 0 && rest == "friction_force") {
+      if (blade_friction_output(st, rest)) {
         // The wall's tangential force on the blades along t = (-y, x) / r, summed over the blade's contacts.
         std::vector<RadialFrictionLaw> laws;
         std::vector<std::pair<std::string, std::size_t>> refs;
@@ -620,7 +628,7 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
           return sum;
         });
       }
-      if (const auto* st = find_stabilizer(head); st && !st->pinned && rest == "side_force") {
+      if (st && !st->pinned && rest == "side_force") {
         const auto contacts = st->contacts();
         const double c = st->clearance, K = contact_stiffness_ / static_cast<double>(contacts.size());
         const double e = contact_exponent_;
@@ -657,9 +665,8 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
     }
     known.push_back(p.name + ".radial");
     if (p.internal) known.push_back(p.name + ".side_force");
-    if (const auto* st = find_stabilizer(p.name); st && st->friction > 0) known.push_back(p.name + ".friction_force");
-    if (const auto* st = find_stabilizer(p.name); st && st->friction > 0 && spin_connected_)
-      known.push_back(p.name + ".friction_torque");
+    for (const char* friction : {"friction_force", "friction_torque"})
+      if (blade_friction_output(find_stabilizer(p.name), friction)) known.push_back(p.name + "." + friction);
   }
   const std::string range = " (n = 1.." + std::to_string(n_modes_) + ")";
   known.push_back("mode<n>.x.displacement" + range);
@@ -823,11 +830,12 @@ ComponentInfo Bha::info() {
       {"<point>.radial", "m", "sqrt(w_x^2 + w_y^2)"},
       {"<point>.side_force", "N", "contact stabilizers only: wall contact force K pos(r - c)^e"},
       {"<point>.friction_force", "N",
-       "stabilizers with friction only: the wall's tangential force on the blades along (-y, x)/r (- mu N when the "
+       "contact stabilizers, planes = 2 (0 without friction): the wall's tangential force on the blades along (-y, "
+       "x)/r (- mu N when the "
        "blades slide forward)"},
       {"<point>.friction_torque", "N*m",
        "the torque of the wall's friction on the blades against the rotation, mu N r_b tanh(v_t / v_reg) summed over "
-       "the blade's contacts (stabilizers with friction, spin connected)"},
+       "the blade's contacts (contact stabilizers, planes = 2, spin connected; 0 without friction)"},
       {"mode<n>.x.displacement", "m", "modal displacement eta_n in plane x (y likewise)"},
       {"frequency<n>", "Hz", "FE natural frequency of mode n under the axial force (negative: statically unstable)"},
       {"participation", "1", "sum of the retained modes' effective lateral mass fractions"},

@@ -140,6 +140,8 @@ class Bha final : public Component {
   };
   const Point* find_point(const std::string& name) const;
   const BhaLayout::Stabilizer* find_stabilizer(const std::string& name) const;
+  // Does a stabilizer have the output <name>.friction_force / .friction_torque (by structure, not by its friction)?
+  bool blade_friction_output(const BhaLayout::Stabilizer* st, const std::string& output) const;
   double shape(std::size_t n, double s) const;
 
   BhaLayout layout_;

@@ -294,7 +294,11 @@ std::shared_ptr<OutputFunction> RadialContact::output(const std::string& name) c
     return std::make_shared<BondVariableOutput>(field_element(), BondVariableOutput::Which::Effort, 1.0, 0);
   if (name == "force_y")
     return std::make_shared<BondVariableOutput>(field_element(), BondVariableOutput::Which::Effort, 1.0, 1);
-  if (name == "friction_power" && mu_ > 0) {
+  // The friction outputs exist whatever the friction's value (a sweep may start at 0): without friction
+  // there is no friction field and they read 0.
+  if (mu_ == 0 && (name == "friction_power" || (name == "friction_torque" && spin_connected_)))
+    return std::make_shared<ConstantOutput>(0.0);
+  if (name == "friction_power") {
     // Power into the friction R-field over all its ports: with the spin port connected the whole
     // dissipation mu F tanh(v_t / v_reg) v_t >= 0; at a constant rpm the lateral part alone.
     class P final : public OutputFunction {
@@ -321,13 +325,13 @@ std::shared_ptr<OutputFunction> RadialContact::output(const std::string& name) c
     };
     return std::make_shared<P>(friction_element(), spin_connected_ ? 3 : 2);
   }
-  if (name == "friction_torque" && mu_ > 0 && spin_connected_)
+  if (name == "friction_torque" && spin_connected_)
     return std::make_shared<BondVariableOutput>(friction_element(), BondVariableOutput::Which::Effort, 1.0, 2);
   if (name == "angular_velocity" && spin_connected_)
     return std::make_shared<BondVariableOutput>(spin_junction(), BondVariableOutput::Which::Flow);
-  unknown_output(name, {"radial_deflection", "penetration", "force", "elastic_force", "in_contact", "orbit_angle",
-                        "force_x", "force_y", "friction_power (friction > 0)",
-                        "friction_torque (friction > 0, spin connected)", "angular_velocity (spin connected)"});
+  unknown_output(
+      name, {"radial_deflection", "penetration", "force", "elastic_force", "in_contact", "orbit_angle", "force_x",
+             "force_y", "friction_power", "friction_torque (spin connected)", "angular_velocity (spin connected)"});
 }
 
 std::vector<std::string> RadialContact::notes() const {
@@ -397,10 +401,11 @@ ComponentInfo RadialContact::info() {
       {"force_x", "N", "x component of the normal force on the wall"},
       {"force_y", "N", "y component"},
       {"friction_power", "W",
-       "friction > 0 only: power into the friction R-field (at a constant rpm negative when the rotating collar "
-       "drives whirl; with the spin port connected the whole dissipation F_t v_t >= 0)"},
+       "power into the friction R-field (at a constant rpm negative when the rotating collar drives whirl; with the "
+       "spin port connected the whole dissipation F_t v_t >= 0); 0 without friction"},
       {"friction_torque", "N*m",
-       "torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation (friction > 0, spin connected)"},
+       "torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation (spin connected; 0 without "
+       "friction)"},
       {"angular_velocity", "rad/s", "the collar's angular velocity Omega (spin connected)"},
   };
   info.example = {{{"clearance", 0.02}, {"stiffness", 1e8}, {"friction", 0.3}, {"collar_radius", 0.1}, {"rpm", 60.0}},

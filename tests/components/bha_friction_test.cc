@@ -162,5 +162,22 @@ TEST(BhaBladeFriction, TheRotationsSignDecidesWhetherFrictionBrakesOrDrivesTheWh
   EXPECT_NEAR(rolling, rb_omega, 1e-4 * rb_omega);
 }
 
+TEST(BhaBladeFriction, WithoutFrictionTheFrictionForceExistsAndReadsZeroWhileTheWhirlKeepsItsSpeed) {
+  // A sweep over friction from 0 probes friction_force at every point: at 0 there is no friction field,
+  // the output is still there and the mass slides round the wall at v0 (m dv/dt = 0).
+  SlidingCase c;
+  c.mu = 0;
+  const History h = run(c.model(0.0), 0.2, 1e-3);
+  double worst = 0;
+  for (std::size_t i = 0; i < h.t.size(); ++i) {
+    EXPECT_EQ(h.probes[5][i], 0.0) << "t = " << h.t[i];
+    worst = std::max(worst, std::fabs(whirl_speed(h, i) - c.v0) / c.v0);
+  }
+  std::printf("friction 0: largest relative deviation of the whirl speed from v0 %.2e, side force %.3g N\n", worst,
+              h.probes[4].back());
+  EXPECT_LT(worst, 3e-4);
+  EXPECT_GT(h.probes[4].back(), 0.0) << "on the wall: the side force holds the circle";
+}
+
 }  // namespace
 }  // namespace drillbond

@@ -167,6 +167,29 @@ TEST(RadialContact, FrictionDissipatesWithoutRotation) {
   std::printf("friction dissipated %.4g J of %.4g J, residual %.3g J\n", Ed, E0, worst);
 }
 
+TEST(RadialContact, WithoutFrictionTheFrictionPowerExistsAndReadsZero) {
+  // A probe on friction_power survives friction = 0 (a sweep's first point): no friction field, power 0,
+  // and the whirl against the wall dissipates nothing.
+  Assembly a;
+  a.add("MultiSpanBha", "bha", bha_params(), {{"mid", 10.0, {}}});
+  a.add("RadialContact", "wall", {{"clearance", 0.01}, {"stiffness", 1e8}, {"friction", 0.0}});
+  a.connect("bha.mid.x", "wall.x");
+  a.connect("bha.mid.y", "wall.y");
+  a.probe("P", "wall", "friction_power");
+  a.probe("F", "wall", "force");
+  auto m = a.compile();
+  double maxP = 0, maxF = 0, Ed = 0;
+  run_rk4(*m, 1.0, 100000, 100, [&](double t, const double* x) {
+    const auto o = outputs_at(*m, t, x);
+    maxP = std::max(maxP, std::fabs(o[0]));
+    maxF = std::max(maxF, o[1]);
+    Ed = m->energy_audit(t, x).dissipated;
+  });
+  EXPECT_EQ(maxP, 0.0);
+  EXPECT_GT(maxF, 0.0) << "the span reaches the wall";
+  EXPECT_LT(std::fabs(Ed), 1e-9);
+}
+
 TEST(RadialContact, StartsFromPeerDisplacementAndNeedsBothPorts) {
   Assembly a;
   a.add("MultiSpanBha", "bha", bha_params(), {{"mid", 10.0, {}}});
