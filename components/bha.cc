@@ -830,12 +830,11 @@ ComponentInfo Bha::info() {
       {"<point>.radial", "m", "sqrt(w_x^2 + w_y^2)"},
       {"<point>.side_force", "N", "contact stabilizers only: wall contact force K pos(r - c)^e"},
       {"<point>.friction_force", "N",
-       "contact stabilizers, planes = 2 (0 without friction): the wall's tangential force on the blades along (-y, "
-       "x)/r (- mu N when the "
-       "blades slide forward)"},
+       "contact stabilizers with planes = 2 only: the wall's tangential force on the blades along (-y, x)/r (- mu N "
+       "when the blades slide forward; 0 without friction)"},
       {"<point>.friction_torque", "N*m",
        "the torque of the wall's friction on the blades against the rotation, mu N r_b tanh(v_t / v_reg) summed over "
-       "the blade's contacts (contact stabilizers, planes = 2, spin connected; 0 without friction)"},
+       "the blade's contacts, 0 without friction (contact stabilizers with planes = 2, spin connected)"},
       {"mode<n>.x.displacement", "m", "modal displacement eta_n in plane x (y likewise)"},
       {"frequency<n>", "Hz", "FE natural frequency of mode n under the axial force (negative: statically unstable)"},
       {"participation", "1", "sum of the retained modes' effective lateral mass fractions"},

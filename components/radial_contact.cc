@@ -404,8 +404,8 @@ ComponentInfo RadialContact::info() {
        "power into the friction R-field (at a constant rpm negative when the rotating collar drives whirl; with the "
        "spin port connected the whole dissipation F_t v_t >= 0); 0 without friction"},
       {"friction_torque", "N*m",
-       "torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation (spin connected; 0 without "
-       "friction)"},
+       "torque mu F tanh(v_t / v_reg) r_c of the wall's friction against the rotation, 0 without friction (spin "
+       "connected)"},
       {"angular_velocity", "rad/s", "the collar's angular velocity Omega (spin connected)"},
   };
   info.example = {{{"clearance", 0.02}, {"stiffness", 1e8}, {"friction", 0.3}, {"collar_radius", 0.1}, {"rpm", 60.0}},
