@@ -401,6 +401,11 @@ std::optional<double> Bha::port_position(const std::string& port) const {
   return std::nullopt;
 }
 
+bool Bha::blade_friction_output(const BhaLayout::Stabilizer* st, const std::string& output) const {
+  if (!st || st->pinned || planes_ != 2) return false;
+  return output == "friction_force" || (output == "friction_torque" && spin_connected_);
+}
+
 const BhaLayout::Stabilizer* Bha::find_stabilizer(const std::string& name) const {
   for (const auto& s : layout_.stabilizers)
     if (s.name == name) return &s;
@@ -452,35 +457,14 @@ void Bha::build(const BuildContext& ctx) {
         g.add_bond(mode_junction(pl, n), r, where());
       }
     }
+  const ModalJunctions fields{id(), where(), planes_, n_modes_};
   if (field_stiffness()) {
-    // Per plane diag k_n (plus, with axial DOFs, the prestress's geometric share that the coupling field
-    // takes away again at t = 0); with torque the x-y blocks [[., W], [-W, .]], W antisymmetric.
-    const auto N = static_cast<Eigen::Index>(n_modes_), P = static_cast<Eigen::Index>(planes_);
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(P * N, P * N);
-    for (Eigen::Index pl = 0; pl < P; ++pl) {
-      for (Eigen::Index n = 0; n < N; ++n) K(pl * N + n, pl * N + n) = k_[static_cast<std::size_t>(n)];
-      if (axial_) K.block(pl * N, pl * N, N, N) += axial_geometric_;
-    }
-    if (torque_coupled()) {
-      K.topRightCorner(N, N) = torque_w_;
-      K.bottomLeftCorner(N, N) = -torque_w_;
-    }
+    // With axial DOFs the prestress's geometric share is in K: the coupling field takes it away at t = 0.
     std::vector<double> q0(planes_ * n_modes_, 0.0);
     if (start) q0[initial_mode_ - 1] = eta0_;
-    element(field_element(), ElementKind::CField, std::make_shared<MatrixFieldLaw>(K), q0);
-    for (std::size_t pl = 0; pl < planes_; ++pl)
-      for (std::size_t n = 1; n <= n_modes_; ++n) g.add_bond(mode_junction(pl, n), field_element(), where());
-    if (torque_coupled())
-      add_torque_end_sources(
-          g, torque_s_, field_element(), id(), where(),
-          [this](std::size_t pl, std::size_t n) { return mode_junction(pl, n); },
-          [this](std::size_t pl, std::size_t n) { return torque_source(pl, n); });
+    bind_modal_stiffness_field(g, fields, {k_, axial_geometric_, torque_w_, torque_s_, std::move(q0)});
   }
-  if (mud_drag_) {
-    element(mud_drag_element(), ElementKind::RField, mud_drag_);
-    for (std::size_t pl = 0; pl < planes_; ++pl)
-      for (std::size_t n = 1; n <= n_modes_; ++n) g.add_bond(mode_junction(pl, n), mud_drag_element(), where());
-  }
+  bind_mud_drag_field(g, fields, mud_drag_);
   for (const auto& p : points_)
     for (std::size_t pl = 0; pl < planes_; ++pl) {
       const bool connected =
@@ -596,15 +580,18 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
           return std::hypot(u, v);
         });
       }
-      if (const auto* st = find_stabilizer(head);
-          st && st->friction > 0 && spin_connected_ && (rest == "friction_force" || rest == "friction_torque")) {
+      const auto* st = find_stabilizer(head);
+      // The friction outputs exist by structure (a contact stabilizer, two planes; the torque with spin
+      // connected), not by value: with friction 0 (a sweep that starts there) there is no field and they read 0.
+      if (blade_friction_output(st, rest) && st->friction == 0) return std::make_shared<ConstantOutput>(0.0);
+      if (blade_friction_output(st, rest) && spin_connected_) {
         // The friction fields' third efforts are the torques F_t r_b: their sum, or minus it over r_b
         // for the wall's tangential force on the blades along t.
         std::vector<std::string> fields;
         for (const auto& contact : st->contacts()) fields.push_back(friction_element(contact.first));
         return std::make_shared<BhaBladeTorqueSum>(fields, rest == "friction_torque" ? 1.0 : -2.0 / st->blade_diameter);
       }
-      if (const auto* st = find_stabilizer(head); st && st->friction > 0 && rest == "friction_force") {
+      if (blade_friction_output(st, rest)) {
         // The wall's tangential force on the blades along t = (-y, x) / r, summed over the blade's contacts.
         std::vector<RadialFrictionLaw> laws;
         std::vector<std::pair<std::string, std::size_t>> refs;
@@ -641,7 +628,7 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
           return sum;
         });
       }
-      if (const auto* st = find_stabilizer(head); st && !st->pinned && rest == "side_force") {
+      if (st && !st->pinned && rest == "side_force") {
         const auto contacts = st->contacts();
         const double c = st->clearance, K = contact_stiffness_ / static_cast<double>(contacts.size());
         const double e = contact_exponent_;
@@ -678,9 +665,8 @@ std::shared_ptr<OutputFunction> Bha::output(const std::string& name) const {
     }
     known.push_back(p.name + ".radial");
     if (p.internal) known.push_back(p.name + ".side_force");
-    if (const auto* st = find_stabilizer(p.name); st && st->friction > 0) known.push_back(p.name + ".friction_force");
-    if (const auto* st = find_stabilizer(p.name); st && st->friction > 0 && spin_connected_)
-      known.push_back(p.name + ".friction_torque");
+    for (const char* friction : {"friction_force", "friction_torque"})
+      if (blade_friction_output(find_stabilizer(p.name), friction)) known.push_back(p.name + "." + friction);
   }
   const std::string range = " (n = 1.." + std::to_string(n_modes_) + ")";
   known.push_back("mode<n>.x.displacement" + range);
@@ -844,11 +830,11 @@ ComponentInfo Bha::info() {
       {"<point>.radial", "m", "sqrt(w_x^2 + w_y^2)"},
       {"<point>.side_force", "N", "contact stabilizers only: wall contact force K pos(r - c)^e"},
       {"<point>.friction_force", "N",
-       "stabilizers with friction only: the wall's tangential force on the blades along (-y, x)/r (- mu N when the "
-       "blades slide forward)"},
+       "contact stabilizers with planes = 2 only: the wall's tangential force on the blades along (-y, x)/r (- mu N "
+       "when the blades slide forward; 0 without friction)"},
       {"<point>.friction_torque", "N*m",
        "the torque of the wall's friction on the blades against the rotation, mu N r_b tanh(v_t / v_reg) summed over "
-       "the blade's contacts (stabilizers with friction, spin connected)"},
+       "the blade's contacts, 0 without friction (contact stabilizers with planes = 2, spin connected)"},
       {"mode<n>.x.displacement", "m", "modal displacement eta_n in plane x (y likewise)"},
       {"frequency<n>", "Hz", "FE natural frequency of mode n under the axial force (negative: statically unstable)"},
       {"participation", "1", "sum of the retained modes' effective lateral mass fractions"},
