@@ -11,6 +11,11 @@ endif()
 
 option(DRILLBOND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DRILLBOND_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Generated code is on by default, so most tests compile the RHS of their models: they keep that
+# cache inside the build tree (never the user's home). CI points its builds at one folder: the key
+# holds the compiler and flags of the generated C, which are the same whatever the build.
+set(DRILLBOND_TEST_CODEGEN_CACHE "${CMAKE_BINARY_DIR}/codegen-cache" CACHE PATH
+    "Codegen cache folder of the tests (DRILLBOND_CODEGEN_CACHE in their environment)")
 option(DRILLBOND_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DRILLBOND_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 # Unity builds compile each library as a few large translation units, so Eigen, Boost and CLI11 are

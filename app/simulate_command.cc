@@ -237,8 +237,9 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-plots", args->no_plots, "Do not write plots");
   cmd->add_flag("--no-events", args->no_events, "Do not localise contact events");
   cmd->add_option("--codegen", args->codegen,
-                  "on: compile the RHS to native code (cached; interpreter if no compiler); "
-                  "off: interpreter (overrides <simulation codegen>)")
+                  "on (default; DRILLBOND_CODEGEN=off makes off the default): compile the RHS to native code, "
+                  "once per model structure (cached; interpreter if no compiler); off: interpreter (overrides "
+                  "<simulation codegen>)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args, cmd, &exit_code] {

@@ -46,7 +46,8 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
     cmd->add_option(
            "--metric", a->metrics,
            "simulate: NAME=FUNCTION(column), FUNCTION one of max_abs, max, min, rms, final, mean, count_rising, "
-           "rate_rising, fraction_positive, stick_slip_severity, count_falling, time_nonpositive (repeatable; default max_abs of every probe)")
+           "rate_rising, fraction_positive, stick_slip_severity, count_falling, time_nonpositive (repeatable; default "
+           "max_abs of every probe)")
         ->check(validator("NAME=FUNC(column)", [](const std::string& s) {
           std::string n, e;
           return parse_metric(s, n, e);
@@ -69,8 +70,8 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
     cmd->add_option("-o,--output", a->out_dir, "Output folder")->required();
     cmd->add_flag("--no-plots", a->no_plots, "Do not write the sweep plots");
     cmd->add_option("--codegen", a->codegen,
-                    "simulate: on = compile the RHS to native code, off = interpreter "
-                    "(overrides <simulation codegen>)")
+                    "simulate: on (default) = compile the RHS to native code, once per model structure for all "
+                    "points; off = interpreter (overrides <simulation codegen>)")
         ->check(CLI::IsMember({"on", "off"}));
     cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary output");
     cmd->callback([a, &exit_code] {

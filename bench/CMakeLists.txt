@@ -42,7 +42,8 @@ if(DRILLBOND_BUILD_TESTS)
   add_test(NAME bench_scaling_smoke COMMAND drillbond_bench_scaling ${CMAKE_CURRENT_BINARY_DIR}/scaling_smoke.csv
                                             ${CMAKE_CURRENT_BINARY_DIR}/scaling_smoke 1000)
   set_tests_properties(bench_smoke bench_sweep_smoke bench_whole_string_smoke bench_study_smoke bench_scaling_smoke
-                       PROPERTIES LABELS bench TIMEOUT 600)
+                       PROPERTIES LABELS bench TIMEOUT 600
+                       ENVIRONMENT "DRILLBOND_CODEGEN_CACHE=${DRILLBOND_TEST_CODEGEN_CACHE}")
 endif()
 
 # The vibration-assisted drilling study model, 10 s simulated per case (docs/studies/vibration-assisted-drilling.md).

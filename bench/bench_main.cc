@@ -317,7 +317,8 @@ std::unique_ptr<db::CompiledModel> codegen_bench_model(int which) {
 void BM_Codegen_Enable(benchmark::State& state, int which, bool cached) {
   db::CodegenOptions co;
   co.cache_dir = bench_cache_dir() + (cached ? "/cached" : "/fresh");
-  if (cached) db::enable_codegen(*codegen_bench_model(which), co);  // fills the cache, then unloads
+  if (cached) db::enable_codegen(*codegen_bench_model(which), co);  // fills the cache
+  db::codegen_release_unused();
   for (auto _ : state) {
     state.PauseTiming();
     auto m = codegen_bench_model(which);
@@ -328,7 +329,8 @@ void BM_Codegen_Enable(benchmark::State& state, int which, bool cached) {
     if (!r.active) fail(state, "codegen: " + r.note);
     if (cached && r.compiled) fail(state, "codegen: a cached load compiled");
     state.counters["terms"] = static_cast<double>(m->lowered_term_count());
-    m.reset();  // unloads the object: the next iteration loads it from the cache file again
+    m.reset();
+    db::codegen_release_unused();  // unloads the object: the next iteration loads it from the cache file again
     state.ResumeTiming();
   }
 }

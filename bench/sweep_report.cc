@@ -17,6 +17,7 @@
 
 #include "app/run.h"
 #include "app/sweep.h"
+#include "compiler/codegen.h"
 #include "xml/model_file.h"
 
 namespace db = drillbond;
@@ -143,11 +144,14 @@ int main(int argc, char** argv) {
   }
 
   // 4. The sweep command's own path (plan, points, rows appended to sweep.partial.csv and flushed,
-  // sweep.csv written), on 1 and 2 threads, alternating, best (least wall) of three of each.
+  // sweep.csv written), on 1 and 2 threads, alternating, best (least wall) of three of each, with
+  // generated code (the default: one object for every point); then one 1-thread sweep on the interpreter.
   const auto out = std::filesystem::temp_directory_path() / ("drillbond_bench_sweep_" + std::to_string(::getpid()));
-  double sweep_wall[2] = {1e300, 1e300}, sweep_cpu[2] = {0, 0};
-  for (int round = 0; round < 6; ++round) {
-    const unsigned threads = 1 + static_cast<unsigned>(round % 2);
+  double sweep_wall[2] = {1e300, 1e300}, sweep_cpu[2] = {0, 0}, interpreted_wall = 0;
+  std::size_t compiles_first = 0, compiles_rest = 0;
+  for (int round = 0; round < 7; ++round) {
+    const bool interpreted = round == 6;
+    const unsigned threads = interpreted ? 1 : 1 + static_cast<unsigned>(round % 2);
     db::app::SweepOptions o;
     o.model = model;
     o.out_dir = (out / std::to_string(threads)).string();
@@ -162,9 +166,16 @@ int main(int argc, char** argv) {
     o.threads = threads;
     o.quiet = true;
     o.plots = false;
+    o.codegen = !interpreted;
+    const std::size_t compiles_before = db::codegen_compiles();
     const double w0 = wall_seconds(), c0 = cpu_seconds();
     db::app::run_sweep(o);
     const double wall = wall_seconds() - w0, cpu = cpu_seconds() - c0;
+    (round == 0 ? compiles_first : compiles_rest) += db::codegen_compiles() - compiles_before;
+    if (interpreted) {
+      interpreted_wall = wall;
+      continue;
+    }
     if (wall < sweep_wall[threads - 1]) {
       sweep_wall[threads - 1] = wall;
       sweep_cpu[threads - 1] = cpu;
@@ -193,5 +204,10 @@ int main(int argc, char** argv) {
       "sweep of %d cases (best of 3): 1 thread %.3f s wall (%.3f s CPU), 2 threads %.3f s wall (%.3f s CPU): %.2fx\n",
       cases, sweep_wall[0], sweep_cpu[0], sweep_wall[1], sweep_cpu[1], sweep_wall[0] / sweep_wall[1]);
   std::printf("per case in the 1-thread sweep: %.3f ms wall\n", 1e3 * sweep_wall[0] / cases);
+  // Earlier runs of this structure may have filled the cache folder: then even the first sweep compiles nothing.
+  std::printf("generated code: %zu compiler run(s) in the first sweep of %d cases, %zu in the 5 sweeps after it\n",
+              compiles_first, cases, compiles_rest);
+  std::printf("per case in a 1-thread sweep on the interpreter (--codegen off, one run): %.3f ms wall\n",
+              1e3 * interpreted_wall / cases);
   return 0;
 }

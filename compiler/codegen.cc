@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +20,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 extern char** environ;
@@ -28,7 +30,7 @@ namespace drillbond {
 namespace fs = std::filesystem;
 
 // Bump when the generated function's signature or the meaning of its arguments changes.
-constexpr const char* kCodegenAbi = "drillbond-rhs-1";
+constexpr const char* kCodegenAbi = "drillbond-rhs-2";
 
 namespace {
 
@@ -78,26 +80,36 @@ struct CodegenRow {
   std::string comment;
 };
 
-std::string codegen_coef_term(double c, char src, const std::string& index) {
-  if (c == 1.0) return std::string(1, src) + "[" + index + "]";
-  if (c == -1.0) return std::string("-") + src + "[" + index + "]";
-  return codegen_literal(c) + "*" + src + "[" + index + "]";
+// Where the generated text goes: the code, its coefficient array c[] (in the order the code reads it)
+// and, when annotated (`drillbond codegen`), a comment per line naming its slot and the values of its
+// coefficients. Comments never reach the compiled source, so its hash depends on the structure only.
+struct CodegenOut {
+  std::ostream& body;
+  std::vector<double>& coefs;
+  bool annotate;
+  void comment(const std::string& text) const {
+    if (annotate) body << "  /* " << text << " */";
+  }
+};
+
+std::string codegen_values(const std::vector<double>& coefs, std::size_t first, std::size_t count) {
+  std::string s = "c[" + std::to_string(first) + "]";
+  if (count > 1) s += "..c[" + std::to_string(first + count - 1) + "]";
+  s += " =";
+  for (std::size_t k = 0; k < count && k < 6; ++k) s += " " + codegen_literal(coefs[first + k]);
+  if (count > 6) s += " ...";
+  return s;
 }
 
-// sum coef * src[idx], left to right as the interpreter sums; coefficients +-1 need no product, and
-// a + (-c)*y is written a - c*y (the same value: negation is exact).
-void codegen_sum(std::ostream& os, const std::vector<CodegenTerm>& terms) {
+// sum c[k] * src[idx] over a row's terms, left to right as the interpreter sums.
+void codegen_sum(const CodegenOut& out, const std::vector<CodegenTerm>& terms) {
   if (terms.empty()) {
-    os << "0.0";
+    out.body << "0.0";
     return;
   }
   for (std::size_t k = 0; k < terms.size(); ++k) {
-    double c = terms[k].coef;
-    if (k) {
-      os << (c < 0 ? " - " : " + ");
-      if (c < 0) c = -c;
-    }
-    os << codegen_coef_term(c, terms[k].src, std::to_string(terms[k].idx));
+    out.body << (k ? " + " : "") << "c[" << out.coefs.size() << "]*" << terms[k].src << "[" << terms[k].idx << "]";
+    out.coefs.push_back(terms[k].coef);
   }
 }
 
@@ -126,9 +138,10 @@ std::string codegen_affine(std::int64_t base, std::int64_t stride) {
 
 // Emits rows in order. A run of groups of P rows (P = 1..4: a chain's x' alternates p and q rows)
 // in which group g + 1 is group g with every target and index moved by a constant becomes a loop
-// of P statements (>= kCodegenMinLoop rows in all), with the coefficients as literals when every
-// group has the same ones and as a static table otherwise: straight-line code for thousands of rows
-// compiles slowly and runs out of the instruction cache. Rows keep their order and their sums.
+// of P statements (>= kCodegenMinLoop rows in all) reading its coefficients from c[] group by group:
+// straight-line code for thousands of rows compiles slowly and runs out of the instruction cache.
+// Rows keep their order and their sums. Only targets, indices and term counts decide the shape, never
+// the coefficients' values, so every parameter value of a model gives the same source.
 constexpr std::size_t kCodegenMinLoop = 8, kCodegenMaxPeriod = 4;
 
 // Number of groups of `period` rows from r that shift by constant strides (1 if none).
@@ -153,8 +166,7 @@ std::size_t codegen_groups(const std::vector<CodegenRow>& rows, std::size_t r, s
   return g;
 }
 
-void codegen_rows(std::ostream& body, std::ostream& tables, std::size_t& table_count,
-                  const std::vector<CodegenRow>& rows) {
+void codegen_rows(const CodegenOut& out, const std::vector<CodegenRow>& rows) {
   std::vector<std::vector<std::int64_t>> strides, best_strides;
   for (std::size_t r = 0; r < rows.size();) {
     std::size_t period = 1, groups = 1;
@@ -168,77 +180,62 @@ void codegen_rows(std::ostream& body, std::ostream& tables, std::size_t& table_c
     }
     if (groups * period < kCodegenMinLoop || groups < 3) {
       const auto& row = rows[r++];
-      body << "  " << codegen_dst(row.dst) << "[" << row.target << "] " << (row.add ? "+= " : "= ");
-      codegen_sum(body, row.terms);
-      body << ";  /* " << row.comment << " */\n";
+      const std::size_t first = out.coefs.size();
+      out.body << "  " << codegen_dst(row.dst) << "[" << row.target << "] " << (row.add ? "+= " : "= ");
+      codegen_sum(out, row.terms);
+      out.body << ";";
+      out.comment(row.comment + (row.terms.empty() ? "" : ": " + codegen_values(out.coefs, first, row.terms.size())));
+      out.body << "\n";
       continue;
     }
     const std::size_t e = r + groups * period;
     std::size_t width = 0;  // coefficients per group
     for (std::size_t q = 0; q < period; ++q) width += rows[r + q].terms.size();
-    bool same_coefs = true;
-    for (std::size_t k = r + period; k < e && same_coefs; ++k)
-      for (std::size_t j = 0; j < rows[k].terms.size(); ++j)
-        same_coefs = same_coefs && rows[k].terms[j].coef == rows[r + (k - r) % period].terms[j].coef;
-    std::string table;
-    if (!same_coefs) {
-      table = "k" + std::to_string(table_count++);
-      tables << "static const double " << table << "[" << groups * width << "] = {";
-      std::size_t c = 0;
-      for (std::size_t k = r; k < e; ++k)
-        for (const auto& t : rows[k].terms)
-          tables << (c++ % 4 ? ", " : (c > 1 ? ",\n  " : "\n  ")) << codegen_literal(t.coef);
-      tables << "};\n";
-    }
-    body << "  for (long i = 0; i < " << groups << "; ++i) {  /* " << rows[r].comment << " .. " << rows[e - 1].comment
-         << " */\n";
+    const std::size_t first = out.coefs.size();
+    for (std::size_t k = r; k < e; ++k)
+      for (const auto& t : rows[k].terms) out.coefs.push_back(t.coef);
+    out.body << "  for (long i = 0; i < " << groups << "; ++i) {";
+    out.comment(rows[r].comment + " .. " + rows[e - 1].comment + ": " +
+                codegen_values(out.coefs, first, groups * width) + ", " + std::to_string(width) + " per pass");
+    out.body << "\n    const double* restrict k = c + " << first << " + " << width << "*i;\n";
     std::size_t offset = 0;
     for (std::size_t q = 0; q < period; ++q) {
       const auto& row = rows[r + q];
-      body << "    " << codegen_dst(row.dst) << "[" << codegen_affine(row.target, best_strides[q][0]) << "] "
-           << (row.add ? "+= " : "= ");
+      out.body << "    " << codegen_dst(row.dst) << "[" << codegen_affine(row.target, best_strides[q][0]) << "] "
+               << (row.add ? "+= " : "= ");
       for (std::size_t j = 0; j < row.terms.size(); ++j) {
         const auto& t = row.terms[j];
-        const std::string index = codegen_affine(t.idx, best_strides[q][j + 1]);
-        if (same_coefs) {
-          double c = t.coef;
-          if (j) {
-            body << (c < 0 ? " - " : " + ");
-            if (c < 0) c = -c;
-          }
-          body << codegen_coef_term(c, t.src, index);
-        } else {
-          body << (j ? " + " : "") << table << "[" << width << "*i + " << offset + j << "]*" << t.src << "[" << index
-               << "]";
-        }
+        out.body << (j ? " + " : "") << "k[" << offset + j << "]*" << t.src << "["
+                 << codegen_affine(t.idx, best_strides[q][j + 1]) << "]";
       }
       offset += row.terms.size();
-      body << ";\n";
+      out.body << ";\n";
     }
-    body << "  }\n";
+    out.body << "  }\n";
     r = e;
   }
 }
 
 }  // namespace
 
-std::string CompiledProgram::generated_source() const {
-  std::ostringstream head, tables, body;
-  head << "/* drillbond generated RHS (" << kCodegenAbi << "): " << topology_.element_count() << " elements, "
-       << n_states_
+CompiledProgram::GeneratedCode CompiledProgram::generated_code(bool annotate) const {
+  GeneratedCode code;
+  std::ostringstream body;
+  const CodegenOut out{body, code.coefficients, annotate};
+  body << "/* drillbond generated RHS (" << kCodegenAbi << "): " << n_states_
        << " states.\n"
           " * The lowered program of `drillbond equations` (docs/equation-generation.md, \"Generated code\"):\n"
           " *   v[k]     bond-variable slot k (named in the comments as in `drillbond equations`: e<n>, f<n>),\n"
           " *   x[i]     state i, xdot[i] its derivative,\n"
+          " *   c[j]     coefficient j, passed in by the model (its values are in the comments of\n"
+          " *            `drillbond codegen`; the compiled source has no comments, so one object serves\n"
+          " *            every parameter value of one structure),\n"
           " *   op(...)  one nonlinear op (a law, a source, a modulated ratio) run by the law object itself.\n"
-          " * Rows with constant coefficients are written out (runs of rows of one shape as loops, their\n"
-          " * coefficients in tables k<n> when they differ); each row sums its terms in the interpreter's order.\n"
+          " * Runs of rows of one shape are loops; each row sums its terms in the interpreter's order.\n"
           " * xdot == 0: fill only what the event functions read. Energy-audit quadratures stay in the host. */\n";
-  head << "typedef void (*drillbond_op_fn)(void* run, unsigned op, double t, const double* x, double* v);\n\n";
-  body << "void drillbond_rhs(double t, const double* restrict x, double* restrict xdot, double* restrict v, void* "
-          "run,\n"
-          "                  drillbond_op_fn op) {\n";
-  std::size_t tables_used = 0;
+  body << "typedef void (*drillbond_op_fn)(void* run, unsigned op, double t, const double* x, double* v);\n\n";
+  body << "void drillbond_rhs(double t, const double* restrict x, double* restrict xdot, double* restrict v,\n"
+          "                  const double* restrict c, void* run, drillbond_op_fn op) {\n";
   std::vector<CodegenRow> rows;
   std::uint32_t r = 0;
   for (const LowStep& st : low_steps_) {
@@ -250,19 +247,21 @@ std::string CompiledProgram::generated_source() const {
         cr.terms.push_back({k < row.mid ? 'x' : 'v', low_idx_[k], low_coef_[k]});
       rows.push_back(std::move(cr));
     }
-    codegen_rows(body, tables, tables_used, rows);
+    codegen_rows(out, rows);
     if (st.op == kNoOp) continue;
     const Op& op = ops_[st.op];
     const auto& el = topology_.element(op.element);
-    body << "  op(run, " << st.op << "u, t, x, v);  /* " << kind_name(el.kind) << " '" << codegen_comment(el.id) << "'";
+    body << "  op(run, " << st.op << "u, t, x, v);";
+    std::string what = kind_name(el.kind) + std::string(" '") + codegen_comment(el.id) + "'";
     if (op.kind == OpKind::LawN) {
-      body << ":";
+      what += ":";
       for (std::uint32_t j = 0; j < op.arg_count; ++j)
-        body << ' ' << codegen_comment(slot_names_[arg_slots_[op.arg_begin + op.arg_count + j]]);
+        what += ' ' + codegen_comment(slot_names_[arg_slots_[op.arg_begin + op.arg_count + j]]);
     } else {
-      body << ": " << codegen_comment(slot_names_[op.out]);
+      what += ": " + codegen_comment(slot_names_[op.out]);
     }
-    body << " */\n";
+    out.comment(what);
+    body << "\n";
   }
   body << "  if (!xdot) return;\n";
   rows.clear();
@@ -283,14 +282,16 @@ std::string CompiledProgram::generated_source() const {
       rows.push_back(std::move(cr));
     }
   }
-  codegen_rows(body, tables, tables_used, rows);
+  codegen_rows(out, rows);
   body << "}\n";
-  return head.str() + tables.str() + (tables_used ? "\n" : "") + body.str();
+  code.source = body.str();
+  return code;
 }
 
-void CompiledModel::use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs) {
+void CompiledModel::use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs, std::vector<double> coefficients) {
   run_.generated_fn = rhs ? rhs->function() : nullptr;
   run_.generated = std::move(rhs);
+  run_.generated_coefs = std::move(coefficients);
 }
 
 GeneratedRhs::~GeneratedRhs() {
@@ -437,10 +438,18 @@ std::mutex& codegen_mutex() {
   static std::mutex m;
   return m;
 }
-// Loaded objects by cache key: every run of the same source in this process shares one.
-std::map<std::string, std::weak_ptr<const GeneratedRhs>>& codegen_loaded() {
-  static std::map<std::string, std::weak_ptr<const GeneratedRhs>> m;
+// Loaded objects by cache key, kept for the life of the process: every run of one structure (every
+// point of a sweep) reuses the loaded object without reading the cache folder again.
+std::map<std::string, std::shared_ptr<const GeneratedRhs>>& codegen_loaded() {
+  static std::map<std::string, std::shared_ptr<const GeneratedRhs>> m;
   return m;
+}
+std::atomic<std::size_t> codegen_compiler_runs{0};
+// Keys whose compile failed and compilers not found in this process: said once, not tried again (the
+// cases of a run, the points of a sweep would each pay the failing compile and repeat its note).
+std::set<std::string>& codegen_failed() {
+  static std::set<std::string> s;
+  return s;
 }
 
 // The fingerprint (a hash of the source body) is stored in the object and checked after dlopen.
@@ -452,14 +461,64 @@ std::string codegen_full_source(const std::string& body) {
   return body + "\nconst char drillbond_codegen_fingerprint[] = \"" + codegen_fingerprint(body) + "\";\n";
 }
 
+// A folder the cache can write to: created if missing; empty (and `why` says why) if not usable.
+bool codegen_writable_dir(const std::string& dir, std::string& why) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    why = ec.message();
+    return false;
+  }
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    why = std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+// An exclusive lock on one cache entry across processes (two `drillbond` runs of one structure at
+// once, as ctest -j2 does): the second waits for the first's compile and then loads its object.
+// Without a lock file (a read-only folder) the entry is still safe, only maybe compiled twice.
+class CodegenEntryLock {
+ public:
+  explicit CodegenEntryLock(const std::string& path) : fd_(::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+    if (fd_ >= 0)
+      while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
+      }
+  }
+  ~CodegenEntryLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+  }
+  CodegenEntryLock(const CodegenEntryLock&) = delete;
+  CodegenEntryLock& operator=(const CodegenEntryLock&) = delete;
+
+ private:
+  int fd_;
+};
+
 }  // namespace
+
+std::size_t codegen_compiles() { return codegen_compiler_runs.load(); }
+
+void codegen_release_unused() {
+  std::lock_guard<std::mutex> lock(codegen_mutex());
+  auto& loaded = codegen_loaded();
+  for (auto it = loaded.begin(); it != loaded.end();) it = it->second.use_count() == 1 ? loaded.erase(it) : ++it;
+}
 
 std::string codegen_cache_dir(const CodegenOptions& options) {
   if (!options.cache_dir.empty()) return options.cache_dir;
   if (auto d = codegen_env("DRILLBOND_CODEGEN_CACHE"); !d.empty()) return d;
   if (auto d = codegen_env("XDG_CACHE_HOME"); !d.empty()) return d + "/drillbond";
   if (auto d = codegen_env("HOME"); !d.empty()) return d + "/.cache/drillbond";
-  return (fs::temp_directory_path() / ("drillbond-cache-" + std::to_string(::getuid()))).string();
+  return codegen_temp_cache_dir();
+}
+
+std::string codegen_temp_cache_dir() {
+  std::error_code ec;
+  auto tmp = fs::temp_directory_path(ec);
+  if (ec) tmp = "/tmp";
+  return (tmp / ("drillbond-codegen-" + std::to_string(::getuid()))).string();
 }
 
 CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options) {
@@ -480,48 +539,59 @@ CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options
     compiler = codegen_resolve(wanted);
   }
   if (compiler.empty()) {
-    res.note = "codegen: no C compiler '" + wanted + "' found; running the interpreter";
+    std::lock_guard<std::mutex> lock(codegen_mutex());
+    if (codegen_failed().insert("cc:" + wanted).second)
+      res.note = "codegen: no C compiler '" + wanted + "' found; running the interpreter";
     return res;
   }
-  const std::string body = model.generated_source();
-  const std::string body_fp = codegen_fingerprint(body), source = codegen_full_source(body);
+  // The key hashes everything the object depends on: the ABI, the compiler, its flags and the whole
+  // compiled source (which has no coefficient values: they are the run's c[]).
+  auto code = model.generated_code();
+  const std::string body_fp = codegen_fingerprint(code.source), source = codegen_full_source(code.source);
   std::string key_text = std::string(kCodegenAbi) + "\n" + codegen_compiler_identity(compiler) + "\n";
   for (const auto& f : codegen_flags()) key_text += f + " ";
   key_text += "\n" + source;
   const std::string key = codegen_hex(codegen_fnv1a(key_text.data(), key_text.size()));
 
-  const std::string dir = codegen_cache_dir(options);
+  std::lock_guard<std::mutex> lock(codegen_mutex());
+  if (codegen_failed().count(key)) return res;
+  auto& loaded = codegen_loaded();
+  if (auto it = loaded.find(key); it != loaded.end()) {
+    model.use_generated_rhs(it->second, std::move(code.coefficients));
+    res.active = true;
+    res.library = it->second->library_path();
+    return res;
+  }
+  std::string dir = codegen_cache_dir(options), why, moved;
+  if (!codegen_writable_dir(dir, why)) {
+    const std::string tmp = codegen_temp_cache_dir();
+    std::string tmp_why;
+    if (tmp == dir || !codegen_writable_dir(tmp, tmp_why)) {
+      res.note = "codegen: cannot use the cache folder " + dir + " (" + why + "); running the interpreter";
+      return res;
+    }
+    moved = "the cache folder " + dir + " is not usable (" + why + "), used " + tmp + "; ";
+    dir = tmp;
+  }
   const std::string base = dir + "/rhs-" + key;
   const std::string so = base + ".so", sum = base + ".sum";
   res.library = so;
-
-  std::lock_guard<std::mutex> lock(codegen_mutex());
-  auto& loaded = codegen_loaded();
-  if (auto it = loaded.find(key); it != loaded.end())
-    if (auto rhs = it->second.lock()) {
-      model.use_generated_rhs(std::move(rhs));
-      res.active = true;
-      return res;
-    }
+  const CodegenEntryLock entry_lock(base + ".lock");
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    res.note = "codegen: cannot create the cache folder " + dir + " (" + ec.message() + "); running the interpreter";
-    return res;
-  }
-  bool stale = fs::exists(so, ec) || fs::exists(sum, ec);
+  const bool stale = fs::exists(so, ec) || fs::exists(sum, ec);
   auto rhs = codegen_load(so, sum, body_fp);
   if (!rhs) {
-    // Unique temporary names: other threads of other processes may build the same key at once.
+    // Unique temporary names: a process without the lock file may build the same key at once.
     static std::atomic<unsigned> counter{0};
     const std::string tmp = base + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     const std::string src = tmp + ".c", obj = tmp + ".so", log = tmp + ".log";
     const auto t0 = std::chrono::steady_clock::now();
     if (!codegen_write_file(src, source)) {
       fs::remove(src, ec);
-      res.note = "codegen: cannot write to the cache folder " + dir + "; running the interpreter";
+      res.note = "codegen: " + moved + "cannot write to the cache folder " + dir + "; running the interpreter";
       return res;
     }
+    ++codegen_compiler_runs;
     const int status = codegen_run_compiler(compiler, src, obj, log, options.compile_timeout);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string bytes;
@@ -530,11 +600,13 @@ CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options
     if (!built) {
       std::ostringstream timeout;
       timeout << "killed after " << options.compile_timeout << " s";
-      const std::string why = status == -1 ? "could not run it"
-                              : status == kCodegenTimedOut
-                                  ? timeout.str()
-                                  : "exit " + std::to_string(status) + ": " + codegen_first_line(log);
-      res.note = "codegen: compiling the RHS with " + compiler + " failed (" + why + "); running the interpreter";
+      const std::string failure = status == -1 ? "could not run it"
+                                  : status == kCodegenTimedOut
+                                      ? timeout.str()
+                                      : "exit " + std::to_string(status) + ": " + codegen_first_line(log);
+      res.note = "codegen: " + moved + "compiling the RHS with " + compiler + " failed (" + failure +
+                 "); running the interpreter";
+      codegen_failed().insert(key);
       for (const auto& f : {src, obj, log, tmp + ".sum"}) fs::remove(f, ec);
       return res;
     }
@@ -544,18 +616,21 @@ CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options
     for (const auto& f : {src, obj, log, tmp + ".sum"}) fs::remove(f, ec);
     rhs = codegen_load(so, sum, body_fp);
     if (!rhs) {
-      res.note = "codegen: the compiled RHS " + so + " does not load; running the interpreter";
+      res.note = "codegen: " + moved + "the compiled RHS " + so + " does not load; running the interpreter";
+      codegen_failed().insert(key);
       return res;
     }
     res.compiled = true;
     std::ostringstream note;
     note.precision(2);
-    note << std::fixed << "codegen: " << (stale ? "rebuilt an unusable cache entry, " : "") << "compiled the RHS in "
-         << seconds << " s (" << so << ")";
+    note << std::fixed << "codegen: " << moved << (stale ? "rebuilt an unusable cache entry, " : "")
+         << "compiled the RHS in " << seconds << " s (" << so << ")";
     res.note = note.str();
+  } else if (!moved.empty()) {
+    res.note = "codegen: " + moved.substr(0, moved.size() - 2);
   }
   loaded[key] = rhs;
-  model.use_generated_rhs(std::move(rhs));
+  model.use_generated_rhs(std::move(rhs), std::move(code.coefficients));
   res.active = true;
   return res;
 }
@@ -564,21 +639,37 @@ std::vector<std::string> write_codegen_source(const CompiledModel& model, const 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
-  const std::string src = dir + "/rhs.c", readme = dir + "/README.md";
-  if (!codegen_write_file(src, codegen_full_source(model.generated_source())))
+  const std::string src = dir + "/rhs.c", table = dir + "/coefficients.csv", readme = dir + "/README.md";
+  // The compiled source's fingerprint: rhs.c without its comments is byte for byte the cached .c.
+  const auto code = model.generated_code(true);
+  const std::string fingerprint = codegen_fingerprint(model.generated_code(false).source);
+  if (!codegen_write_file(src,
+                          code.source + "\nconst char drillbond_codegen_fingerprint[] = \"" + fingerprint + "\";\n"))
     throw std::runtime_error("cannot write " + src);
+  std::ostringstream csv;
+  csv << "index,value\n";
+  for (std::size_t j = 0; j < code.coefficients.size(); ++j)
+    csv << j << "," << codegen_literal(code.coefficients[j]) << "\n";
+  if (!codegen_write_file(table, csv.str())) throw std::runtime_error("cannot write " + table);
   std::ostringstream md;
   const auto st = model.lowered_stats();
   md << "# Generated RHS\n\n"
      << "`rhs.c` is the C source `--codegen on` compiles for this model (" << model.physical_state_count()
      << " states, " << st.rows << " materialised rows, " << st.nonlinear_ops << " nonlinear ops, " << st.terms
-     << " terms).\n\n"
+     << " terms), with comments added: the compiled source is this file without its comments.\n\n"
      << "* `v[k]` is bond-variable slot k; the comment on each line names it as `drillbond equations` does\n"
      << "  (`e<n>`, `f<n>`: effort and flow of bond n; `q_<id>`, `p_<id>`: states).\n"
      << "* `x[i]` is state i in the order of `drillbond equations` (\"States\"); `xdot[i]` its derivative.\n"
+     << "* `c[j]` is coefficient j, an argument: the model passes its values in (`coefficients.csv` lists\n"
+     << "  them, " << code.coefficients.size() << " in all; the comment on each line gives its own). The source\n"
+     << "  does not depend on the values, so one compiled object serves every parameter value of this\n"
+     << "  structure (every point of a sweep); a value that changes which terms exist (a coefficient that\n"
+     << "  becomes 0 is dropped) or a size (a mode count) is another source and another object.\n"
      << "* A line `v[k] = ...` is one row of the lowered program: a slot a nonlinear op reads, as a linear\n"
      << "  combination of states and earlier nonlinear outputs (every linear equation of `drillbond equations`\n"
-     << "  substituted in, constant coefficients as literals).\n"
+     << "  substituted in).\n"
+     << "* A loop `for (long i ...)` is a run of rows of one shape; `k = c + first + width*i` points at the\n"
+     << "  coefficients of pass i.\n"
      << "* `op(run, K, ...)` runs equation K of the op program (a law, a source, a modulated ratio) through\n"
      << "  the law object, which writes its output slots.\n"
      << "* The `xdot[i] = ...` lines are the state equations with everything substituted; `+=` lines add the\n"
@@ -588,7 +679,7 @@ std::vector<std::string> write_codegen_source(const CompiledModel& model, const 
   for (const auto& f : codegen_flags()) md << f << ' ';
   md << "`. See docs/equation-generation.md, \"Generated code\".\n";
   if (!codegen_write_file(readme, md.str())) throw std::runtime_error("cannot write " + readme);
-  return {src, readme};
+  return {src, table, readme};
 }
 
 }  // namespace drillbond

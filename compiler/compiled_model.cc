@@ -202,7 +202,8 @@ void CompiledProgram::calc_derivatives(RunData& run, double t, const double* x, 
   // Generated code (compiler/codegen.h) runs the same lowered program; its op callback gets the run
   // through the CompiledModel that owns `run`.
   if (run.generated_fn) {
-    run.generated_fn(t, x, xdot, run.vars.data(), run.generated_owner, &drillbond_generated_op_callback);
+    run.generated_fn(t, x, xdot, run.vars.data(), run.generated_coefs.data(), run.generated_owner,
+                     &drillbond_generated_op_callback);
   } else {
     run_lowered(run, t, x, xdot);
   }
@@ -218,7 +219,8 @@ void CompiledProgram::calc_derivatives(RunData& run, double t, const double* x, 
 
 void CompiledProgram::calc_event_functions(RunData& run, double t, const double* x, double* g) const {
   if (run.generated_fn) {
-    run.generated_fn(t, x, nullptr, run.vars.data(), run.generated_owner, &drillbond_generated_op_callback);
+    run.generated_fn(t, x, nullptr, run.vars.data(), run.generated_coefs.data(), run.generated_owner,
+                     &drillbond_generated_op_callback);
   } else {
     run_lowered(run, t, x, nullptr);
   }

@@ -27,7 +27,8 @@ class GeneratedRhs;  // compiler/codegen.h: a loaded, compiled RHS (shared, immu
 // the lowered program.
 extern "C" {
 typedef void (*GeneratedOpFn)(void* run, unsigned op, double t, const double* x, double* vars);
-typedef void (*GeneratedRhsFn)(double t, const double* x, double* xdot, double* vars, void* run, GeneratedOpFn op);
+typedef void (*GeneratedRhsFn)(double t, const double* x, double* xdot, double* vars, const double* coefs, void* run,
+                               GeneratedOpFn op);
 }
 
 // What the compiled program keeps of the bond graph: names, kinds, origins and laws of the elements
@@ -185,8 +186,14 @@ class CompiledProgram {
   LoweredStats lowered_stats() const;
   // CPU time of the compiling thread in compile() (benchmarks: build vs compile cost).
   double compile_cpu_seconds() const { return compile_cpu_seconds_; }
-  // C source of the lowered program (defined in compiler/codegen.cc).
-  std::string generated_source() const;
+  // C source of the lowered program (defined in compiler/codegen.cc) and the coefficients it reads
+  // from its argument c[]: the source depends on the structure only, never on a coefficient's value.
+  // annotate: a comment per line with its slot's name and its coefficients' values (`drillbond codegen`).
+  struct GeneratedCode {
+    std::string source;
+    std::vector<double> coefficients;
+  };
+  GeneratedCode generated_code(bool annotate = false) const;
   // Probes, in declaration order.
   std::size_t probe_count() const { return probes_.size(); }
   const ProbeSpec& probe(std::size_t k) const { return probes_[k]; }
@@ -344,7 +351,8 @@ class RunData {
 
   std::shared_ptr<const GeneratedRhs> generated;  // keeps the shared object loaded
   GeneratedRhsFn generated_fn = nullptr;
-  void* generated_owner = nullptr;  // the CompiledModel handed to the generated op callback
+  std::vector<double> generated_coefs;  // the c[] the generated RHS reads (this program's values)
+  void* generated_owner = nullptr;      // the CompiledModel handed to the generated op callback
 
  private:
   std::vector<std::pair<const Law*, LawPtr>> copies_;  // program law -> this run's copy
@@ -396,14 +404,16 @@ class CompiledModel final : public OdeSystem {
   std::size_t op_count() const { return program_->op_count(); }
   LoweredStats lowered_stats() const { return program_->lowered_stats(); }
   std::size_t lowered_term_count() const { return lowered_stats().terms; }
-  std::string generated_source() const { return program_->generated_source(); }
+  CompiledProgram::GeneratedCode generated_code(bool annotate = false) const {
+    return program_->generated_code(annotate);
+  }
   std::string equations_text() const { return program_->equations_text(); }
   std::size_t probe_count() const { return program_->probe_count(); }
   const ProbeSpec& probe(std::size_t k) const { return program_->probe(k); }
 
   // Generated code (compiler/codegen.h): derivatives() and event_functions() of this run call the loaded
   // RHS instead of the lowered program. The loaded object is shared between runs.
-  void use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs);
+  void use_generated_rhs(std::shared_ptr<const GeneratedRhs> rhs, std::vector<double> coefficients);
   bool uses_generated_rhs() const { return run_.generated_fn != nullptr; }
 
   // One output sample: runs the program, lets stateful outputs observe, writes probe values.

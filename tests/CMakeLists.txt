@@ -12,7 +12,8 @@ function(drillbond_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     DRILLBOND_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DRILLBOND_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST ${T_COST})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST ${T_COST}
+    ENVIRONMENT "DRILLBOND_CODEGEN_CACHE=${DRILLBOND_TEST_CODEGEN_CACHE}")
 endfunction()
 
 # Each test folder mirrors a source folder.

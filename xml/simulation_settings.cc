@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 namespace drillbond::xml {
@@ -97,6 +98,11 @@ const char* option_name(SimulationSetting s) {
     case SimulationSetting::Start: return "--start";
   }
   return "?";
+}
+
+bool codegen_default() {
+  const char* v = std::getenv("DRILLBOND_CODEGEN");
+  return !(v && std::string(v) == "off");
 }
 
 void apply_overrides(SimulationSettings& s, const SimulationOverrides& o) {

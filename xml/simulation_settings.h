@@ -28,6 +28,11 @@ inline constexpr double kMinAccuracy = 1e-14, kMaxAccuracy = 0.5;
 // the integrators' step control fails (Simbody asserts).
 inline constexpr double kMaxStepsPerRun = 1e8;
 
+// Whether runs use generated code when neither <simulation codegen> nor --codegen says: on, unless
+// the environment variable DRILLBOND_CODEGEN is "off" (a machine without a C compiler, or to time the
+// interpreter). Other values than "on" and "off" are ignored.
+bool codegen_default();
+
 struct SimulationSettings {
   double t_end = 1.0;
   double dt_out = 0.01;
@@ -35,8 +40,8 @@ struct SimulationSettings {
   double accuracy = 1e-6;
   double max_step = 0.0;  // 0: no limit
   bool localize_events = true;
-  std::string format = "csv";  // results files: csv (results.csv + energy.csv) or h5 (results.h5)
-  bool codegen = false;        // run the generated RHS (compiler/codegen.h); the interpreter is the fallback
+  std::string format = "csv";        // results files: csv (results.csv + energy.csv) or h5 (results.h5)
+  bool codegen = codegen_default();  // run the generated RHS (compiler/codegen.h); the interpreter is the fallback
   // Where runs start: "initial" (the states' initial values) or "static" (the static equilibrium,
   // app/static_state.h); start_where is the attribute that chose it, if any.
   std::string start = "initial";

@@ -52,6 +52,17 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+// C text without its /* */ comments and the spaces before them (the compiled source of an annotated one).
+std::string strip_comments(std::string s) {
+  for (std::size_t a; (a = s.find("/*")) != std::string::npos;) {
+    const std::size_t b = s.find("*/", a);
+    std::size_t from = a;
+    while (from > 0 && s[from - 1] == ' ') --from;
+    s.erase(from, (b == std::string::npos ? s.size() : b + 2) - from);
+  }
+  return s;
+}
+
 // Every op kind of the lowered program: a source of t, nonlinear C and R, MTF with a state-dependent
 // ratio, MGY (ModDivide), a two-port C-field (LawN), linear R/C/I through junctions.
 const char* kKitchenSink = R"xml(<model name="codegen_kitchen_sink">
@@ -225,10 +236,22 @@ TEST(Codegen, WrittenSourceIsTheCompiledSource) {
   ASSERT_TRUE(res.active);
   const std::string out = fresh_dir("source_out");
   const auto files = write_codegen_source(*b.model, out);
-  ASSERT_EQ(files.size(), 2u);
+  ASSERT_EQ(files.size(), 3u);
   const std::string cached_c = res.library.substr(0, res.library.size() - 3) + ".c";
-  EXPECT_EQ(read_text(out + "/rhs.c"), read_text(cached_c));
+  const std::string written = read_text(out + "/rhs.c"), compiled = read_text(cached_c);
+  EXPECT_EQ(strip_comments(written), strip_comments(compiled));
+  EXPECT_EQ(compiled.find(" 2.0"), std::string::npos) << "a value in the compiled source";
+  // The annotated copy gives each line's values: M's inertance m = 2 enters as 1/m = 0.5.
+  EXPECT_NE(written.find(" 0.5"), std::string::npos) << written;
   EXPECT_NE(read_text(out + "/README.md").find("drillbond equations"), std::string::npos);
+  // coefficients.csv lists c[] in order: its values are the ones the program reads.
+  std::ifstream csv(out + "/coefficients.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "index,value");
+  std::size_t rows = 0;
+  for (; std::getline(csv, line); ++rows) EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(rows));
+  EXPECT_EQ(rows, b.model->generated_code().coefficients.size());
 }
 
 // A compiler wrapper that counts its runs: the cache must make the second load compile nothing.
@@ -266,7 +289,9 @@ TEST(Codegen, SecondLoadReusesTheCachedObject) {
     EXPECT_FALSE(r2.compiled);
     EXPECT_EQ(runs_of(tools), 1);
   }
-  // Nothing loaded any more (both models gone): the object comes from the cache file, unchanged.
+  // Nothing loaded any more (both models gone, as in a new process): the object comes from the cache
+  // file, unchanged.
+  codegen_release_unused();
   auto c = xml::load_string(kKitchenSink, {});
   const auto r3 = enable_codegen(*c.model, opt);
   ASSERT_TRUE(r3.active) << r3.note;
@@ -277,19 +302,68 @@ TEST(Codegen, SecondLoadReusesTheCachedObject) {
   ASSERT_EQ(::stat(r3.library.c_str(), &again), 0);
   EXPECT_EQ(first.st_ino, again.st_ino);
   EXPECT_EQ(first.st_mtime, again.st_mtime);
-  // No temporary files left behind: .c, .so, .sum of one entry.
+  // No temporary files left behind: .c, .so, .sum and .lock of one entry.
   int files = 0;
   for (const auto& e : fs::directory_iterator(opt.cache_dir)) {
     (void)e;
     ++files;
   }
-  EXPECT_EQ(files, 3);
-  // A different model (another literal) is another entry, compiled once.
-  auto d =
-      xml::load_string(std::string(kKitchenSink).replace(std::string(kKitchenSink).find("\"2.0\""), 5, "\"2.5\""), {});
-  const auto r4 = enable_codegen(*d.model, opt);
-  EXPECT_TRUE(r4.compiled);
-  EXPECT_NE(r4.library, r3.library);
+  EXPECT_EQ(files, 4);
+}
+
+std::string with_mass(double m) {
+  std::string text = kKitchenSink;
+  const std::string value = "value=\"2.0\"";
+  std::ostringstream v;
+  v.precision(17);
+  v << "value=\"" << m << "\"";
+  return text.replace(text.find(value), value.size(), v.str());
+}
+
+// The coefficients are data: another parameter value is the same source, the same object (no compile),
+// and the run reads its own values - its f is the interpreter's for that value, not the first model's.
+TEST(Codegen, AnotherParameterValueReusesTheObjectWithItsOwnCoefficients) {
+  if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
+  const std::string tools = fresh_dir("data_tools");
+  CodegenOptions opt;
+  opt.cache_dir = fresh_dir("data");
+  opt.compiler = counting_compiler(tools);
+  auto a = xml::load_string(with_mass(2.0), {});
+  auto b = xml::load_string(with_mass(2.5), {}), b_interp = xml::load_string(with_mass(2.5), {});
+  EXPECT_EQ(a.model->generated_code().source, b.model->generated_code().source);
+  EXPECT_NE(a.model->generated_code().coefficients, b.model->generated_code().coefficients);
+  const auto ra = enable_codegen(*a.model, opt), rb = enable_codegen(*b.model, opt);
+  ASSERT_TRUE(ra.active && rb.active) << ra.note << rb.note;
+  EXPECT_TRUE(ra.compiled);
+  EXPECT_FALSE(rb.compiled);
+  EXPECT_EQ(ra.library, rb.library);
+  EXPECT_EQ(runs_of(tools), 1);
+  const std::size_t n = b.model->state_size();
+  std::vector<double> x(n), fa(n), fb(n), want(n);
+  b.model->initial_state(x.data());
+  a.model->derivatives(0.3, x.data(), fa.data());
+  b.model->derivatives(0.3, x.data(), fb.data());
+  b_interp.model->derivatives(0.3, x.data(), want.data());
+  expect_close(fb, want, 1e-14, "x' at m = 2.5");
+  const ModelLayout layout(*b.model);
+  const std::size_t ip = layout.state_index("M");
+  EXPECT_NE(fa[ip], fb[ip]) << "m sets M's flow p/m and so the damper's force in p': the test sees m";
+}
+
+// A structural change (one more mass in a chain: other sizes, other indices) is another source,
+// another key, another compile; a sweep over it compiles once per structure.
+TEST(Codegen, AnotherStructureIsAnotherObject) {
+  if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
+  const std::string tools = fresh_dir("structure_tools");
+  CodegenOptions opt;
+  opt.cache_dir = fresh_dir("structure");
+  opt.compiler = counting_compiler(tools);
+  auto a = xml::load_string(chain_xml(12), {}), b = xml::load_string(chain_xml(13), {});
+  const auto ra = enable_codegen(*a.model, opt), rb = enable_codegen(*b.model, opt);
+  ASSERT_TRUE(ra.active && rb.active) << ra.note << rb.note;
+  EXPECT_TRUE(ra.compiled);
+  EXPECT_TRUE(rb.compiled);
+  EXPECT_NE(ra.library, rb.library);
   EXPECT_EQ(runs_of(tools), 2);
 }
 
@@ -338,19 +412,26 @@ TEST(Codegen, MissingOrFailingCompilerFallsBackToTheInterpreterWithANote) {
   const auto r2 = enable_codegen(*b.model, opt);
   EXPECT_FALSE(r2.active);
   EXPECT_NE(r2.note.find("failed (exit 1"), std::string::npos) << r2.note;
-  // A cache folder that cannot exist (under a device file): a note too.
+  // A cache folder that cannot exist (under a device file): the temporary folder instead, with a note.
   CodegenOptions bad_dir;
   bad_dir.cache_dir = "/dev/null/drillbond-cache";
   if (have_c_compiler()) {
-    const auto r3 = enable_codegen(*b.model, bad_dir);
-    EXPECT_FALSE(r3.active);
-    EXPECT_NE(r3.note.find("cannot create the cache folder /dev/null/drillbond-cache"), std::string::npos) << r3.note;
+    codegen_release_unused();
+    auto c = xml::load_string(kKitchenSink, {});
+    const auto r3 = enable_codegen(*c.model, bad_dir);
+    EXPECT_TRUE(r3.active) << r3.note;
+    EXPECT_NE(r3.note.find("codegen: the cache folder /dev/null/drillbond-cache is not usable ("), std::string::npos)
+        << r3.note;
+    EXPECT_NE(r3.note.find("used " + codegen_temp_cache_dir()), std::string::npos) << r3.note;
+    EXPECT_EQ(r3.library.rfind(codegen_temp_cache_dir() + "/", 0), 0u) << r3.library;
+    EXPECT_EQ(r3.note.find('\n'), std::string::npos);
   }
   std::vector<double> x(b.model->state_size()), f(x.size());
   b.model->initial_state(x.data());
   b.model->derivatives(0.0, x.data(), f.data());
   for (double v : f) EXPECT_TRUE(std::isfinite(v));
-  for (const auto& e : fs::directory_iterator(opt.cache_dir)) ADD_FAILURE() << "left behind: " << e.path();
+  for (const auto& e : fs::directory_iterator(opt.cache_dir))  // the entries' lock files may stay
+    if (e.path().extension() != ".lock") ADD_FAILURE() << "left behind: " << e.path();
 }
 
 TEST(Codegen, StuckCompilerIsKilledAfterTheTimeout) {
@@ -375,6 +456,7 @@ TEST(Codegen, CorruptCachedObjectIsRebuiltNotLoaded) {
   if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
   CodegenOptions opt;
   opt.cache_dir = fresh_dir("corrupt");
+  codegen_release_unused();  // an earlier test's object of this model would be reused from memory
   std::string so;
   {
     auto a = xml::load_string(kKitchenSink, {});
@@ -382,19 +464,23 @@ TEST(Codegen, CorruptCachedObjectIsRebuiltNotLoaded) {
     ASSERT_TRUE(r.compiled);
     so = r.library;
   }
+  codegen_release_unused();  // unmapped before the file is damaged in place (the cache itself only renames)
   const std::string sum = so.substr(0, so.size() - 3) + ".sum";
   auto check_rebuilt = [&](const char* what) {
     SCOPED_TRACE(what);
-    auto interp = xml::load_string(kKitchenSink, {}), gen = xml::load_string(kKitchenSink, {});
-    const auto r = enable_codegen(*gen.model, opt);
-    ASSERT_TRUE(r.active) << r.note;
-    EXPECT_TRUE(r.compiled);
-    EXPECT_NE(r.note.find("rebuilt an unusable cache entry"), std::string::npos) << r.note;
-    std::vector<double> x(interp.model->state_size()), fa(x.size()), fb(x.size());
-    interp.model->initial_state(x.data());
-    interp.model->derivatives(0.1, x.data(), fa.data());
-    gen.model->derivatives(0.1, x.data(), fb.data());
-    expect_close(fb, fa, 1e-14, "x'");
+    {
+      auto interp = xml::load_string(kKitchenSink, {}), gen = xml::load_string(kKitchenSink, {});
+      const auto r = enable_codegen(*gen.model, opt);
+      ASSERT_TRUE(r.active) << r.note;
+      EXPECT_TRUE(r.compiled);
+      EXPECT_NE(r.note.find("rebuilt an unusable cache entry"), std::string::npos) << r.note;
+      std::vector<double> x(interp.model->state_size()), fa(x.size()), fb(x.size());
+      interp.model->initial_state(x.data());
+      interp.model->derivatives(0.1, x.data(), fa.data());
+      gen.model->derivatives(0.1, x.data(), fb.data());
+      expect_close(fb, fa, 1e-14, "x'");
+    }
+    codegen_release_unused();  // unmapped before the next step damages the file in place
   };
   // 1. Truncated object, old checksum: refused before dlopen.
   fs::resize_file(so, fs::file_size(so) / 3);
@@ -460,13 +546,130 @@ TEST(CodegenCli, OnAndOffWriteTheSameResults) {
   EXPECT_EQ(read_text(on + "/results.csv"), read_text(off + "/results.csv"));
 }
 
+// Codegen is on by default: a run without --codegen compiles; with a compiler that fails (`false`)
+// it runs on the interpreter with one note and writes the interpreter's results; DRILLBOND_CODEGEN=off
+// turns the default off (no note, no compile) and --codegen on still wins over it.
+TEST(CodegenCli, DefaultIsOnWithTheInterpreterAsFallback) {
+  if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
+  const std::string cache = fresh_dir("cli_default"), tools = fresh_dir("cli_default_tools");
+  const std::string model = std::string(DRILLBOND_SOURCE_DIR) + "/models/single_span_contact.xml";
+  const std::string cc = "DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=" + counting_compiler(tools);
+  auto simulate = [&](const std::string& env, const std::string& extra, const std::string& out, std::string& text) {
+    return run_cli(env, "simulate " + model + " --t-end 0.2 --no-plots" + extra + " -o " + fresh_dir(out), text);
+  };
+  std::string on, fallback, off, forced;
+  ASSERT_EQ(simulate(cc, "", "cli_default_on", on), 0) << on;
+  EXPECT_NE(on.find("note: codegen: compiled the RHS"), std::string::npos) << on;
+  EXPECT_EQ(runs_of(tools), 1);
+  ASSERT_EQ(
+      simulate("DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=false", "", "cli_default_fb", fallback), 0)
+      << fallback;
+  const std::string note = "note: codegen: compiling the RHS with ";
+  ASSERT_NE(fallback.find(note), std::string::npos) << fallback;
+  EXPECT_EQ(fallback.find(note), fallback.rfind(note)) << "the note once: " << fallback;
+  EXPECT_NE(fallback.find("failed (exit 1"), std::string::npos) << fallback;
+  ASSERT_EQ(simulate("DRILLBOND_CODEGEN=off " + cc, "", "cli_default_off", off), 0) << off;
+  EXPECT_EQ(off.find("note: codegen"), std::string::npos) << off;
+  EXPECT_EQ(runs_of(tools), 1);
+  ASSERT_EQ(simulate("DRILLBOND_CODEGEN=off " + cc, " --codegen on", "cli_default_forced", forced), 0) << forced;
+  EXPECT_EQ(forced.find("codegen: compil"), std::string::npos) << "the cached object, no compile: " << forced;
+  EXPECT_EQ(runs_of(tools), 1);
+  const std::string base = fs::temp_directory_path() / test_prefix();
+  for (const char* c : {"/wob150/results.csv", "/wob350/results.csv"}) {  // the model's two cases
+    SCOPED_TRACE(c);
+    const std::string reference = read_text(base + "cli_default_off" + c);
+    ASSERT_FALSE(reference.empty());
+    EXPECT_EQ(read_text(base + "cli_default_on" + c), reference);
+    EXPECT_EQ(read_text(base + "cli_default_fb" + c), reference);
+    EXPECT_EQ(read_text(base + "cli_default_forced" + c), reference);
+  }
+}
+
+// Two processes compiling one structure into one empty cache at once (as ctest -j2 does): both run the
+// generated code, the compiler runs once (the entry's lock), and the entry is whole afterwards.
+TEST(CodegenCli, TwoProcessesShareOneCompile) {
+  if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
+  const std::string cache = fresh_dir("cli_two"), tools = fresh_dir("cli_two_tools");
+  const std::string slow_cc = tools + "/slow-cc";  // holds the lock long enough for the other to wait
+  std::ofstream(slow_cc) << "#!/bin/sh\necho run >> '" << tools << "/count'\nsleep 1\nexec cc \"$@\"\n";
+  ::chmod(slow_cc.c_str(), 0755);
+  const std::string model = std::string(DRILLBOND_SOURCE_DIR) + "/models/rlc.xml";
+  const std::string cmd = "DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=" + slow_cc + " " +
+                          DRILLBOND_BINARY_DIR + "/app/drillbond simulate " + model + " --no-plots -o ";
+  const std::string log = fs::temp_directory_path() / (test_prefix() + "two");
+  const int rc = std::system(
+      ("(" + cmd + log + "_a > " + log + "_a.txt 2>&1 & " + cmd + log + "_b > " + log + "_b.txt 2>&1 & wait)").c_str());
+  ASSERT_EQ(rc, 0);
+  for (const char* k : {"_a", "_b"}) {
+    const std::string text = read_text(log + k + ".txt");
+    EXPECT_EQ(text.find("interpreter"), std::string::npos) << text;
+    EXPECT_EQ(text.find("unusable"), std::string::npos) << text;
+    EXPECT_TRUE(fs::exists(log + k + "/results.csv")) << text;
+  }
+  EXPECT_EQ(runs_of(tools), 1);
+  EXPECT_EQ(read_text(log + "_a/results.csv"), read_text(log + "_b/results.csv"));
+  int so = 0;
+  for (const auto& e : fs::directory_iterator(cache)) so += e.path().extension() == ".so";
+  EXPECT_EQ(so, 1);
+  fs::remove_all(log + "_a");
+  fs::remove_all(log + "_b");
+}
+
+// A sweep over a numeric parameter (WOB) compiles once and reuses the object for every point, its
+// rows equal the interpreter sweep's; a sweep over the mode count compiles one object per count.
+const char* kCodegenSweepModel = R"xml(<model name="codegen_sweep">
+  <parameter name="WOB" value="150e3"/>
+  <parameter name="N" value="3"/>
+  <component id="bha" type="ModalBeamSpan" length="26" youngs_modulus="207e9" density="7850"
+             outer_diameter="0.2032" inner_diameter="0.0714375" axial_load="WOB" modes="N" damping_ratio="0.03"
+             initial_amplitude="0.03" initial_velocity_amplitude="0.15" initial_mode="1">
+    <point name="contact" x="0.45*26"/>
+  </component>
+  <component id="wall" type="WellboreContact" clearance="0.05" stiffness="1e10" exponent="1.5"/>
+  <component id="unb" type="MassImbalance" mass="100" eccentricity="0.005" rpm="100"/>
+  <connect from="bha.contact" to="wall.port"/>
+  <connect from="unb.port" to="bha.contact"/>
+  <probe name="w_c" component="bha" output="contact.displacement"/>
+  <probe name="F_c" component="wall" output="force"/>
+  <simulation t_end="0.2" dt_out="1e-3"/>
+</model>)xml";
+
+TEST(CodegenCli, SweepCompilesOncePerStructure) {
+  if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
+  const std::string dir = fresh_dir("cli_sweep"), tools = fresh_dir("cli_sweep_tools");
+  std::ofstream(dir + "/m.xml") << kCodegenSweepModel;
+  const std::string env = "DRILLBOND_CODEGEN_CACHE=" + dir + "/cache DRILLBOND_CODEGEN_CC=" + counting_compiler(tools);
+  const std::string sweep = "sweep " + dir + "/m.xml --analysis simulate --no-plots -j 2 ";
+  std::string t_on, t_off, t_modes;
+  ASSERT_EQ(run_cli(env, sweep + "--range WOB=100e3:300e3:6 --codegen on -o " + dir + "/on", t_on), 0) << t_on;
+  EXPECT_EQ(runs_of(tools), 1) << t_on;
+  EXPECT_NE(t_on.find("note: codegen: compiled the RHS"), std::string::npos) << t_on;
+  ASSERT_EQ(run_cli(env, sweep + "--range WOB=100e3:300e3:6 --codegen off -o " + dir + "/off", t_off), 0) << t_off;
+  EXPECT_EQ(runs_of(tools), 1);
+  // Rows equal but for the wall time: the same steps and the same maxima (shortest round-trip form).
+  auto rows = [](const std::string& csv) {
+    std::vector<std::string> out;
+    std::istringstream in(read_text(csv));
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#') out.push_back(line.substr(0, line.rfind(',')));
+    return out;
+  };
+  const auto on = rows(dir + "/on/sweep.csv"), off = rows(dir + "/off/sweep.csv");
+  ASSERT_EQ(on.size(), 7u);  // header and six points
+  EXPECT_EQ(on, off);
+  EXPECT_NE(on[1].substr(on[1].find(',')), on[6].substr(on[6].find(','))) << "WOB reaches the rows";
+  ASSERT_EQ(run_cli(env, sweep + "--range N=2:4:3 --codegen on -o " + dir + "/modes", t_modes), 0) << t_modes;
+  EXPECT_EQ(runs_of(tools), 3) << "N = 3 is the first sweep's structure (cached); 2 and 4 are new: " << t_modes;
+}
+
 TEST(CodegenCli, CodegenCommandWritesSourceAndReadme) {
   const std::string out = fresh_dir("cli_src");
   std::string text;
   ASSERT_EQ(run_cli("", std::string("codegen ") + DRILLBOND_SOURCE_DIR + "/models/rlc.xml -o " + out, text), 0) << text;
   const std::string src = read_text(out + "/rhs.c");
   EXPECT_NE(src.find("void drillbond_rhs("), std::string::npos);
-  EXPECT_NE(src.find("/* dp_L/dt */"), std::string::npos) << src;
+  EXPECT_NE(src.find("/* dp_L/dt: c["), std::string::npos) << src;  // the slot and its coefficients' values
+  EXPECT_TRUE(fs::exists(out + "/coefficients.csv"));
   EXPECT_TRUE(fs::exists(out + "/README.md"));
 }
 
