@@ -431,7 +431,7 @@ std::shared_ptr<const GeneratedRhs> codegen_load(const std::string& so, const st
   GeneratedRhsFn rhs;
   static_assert(sizeof rhs == sizeof fn);
   std::memcpy(&rhs, &fn, sizeof rhs);  // object pointer -> function pointer, as POSIX dlsym allows
-  return std::make_shared<const GeneratedRhs>(h, rhs, so);
+  return std::make_shared<const GeneratedRhs>(h, rhs, so, fingerprint);
 }
 
 std::mutex& codegen_mutex() {
@@ -556,7 +556,7 @@ CodegenResult enable_codegen(CompiledModel& model, const CodegenOptions& options
   std::lock_guard<std::mutex> lock(codegen_mutex());
   if (codegen_failed().count(key)) return res;
   auto& loaded = codegen_loaded();
-  if (auto it = loaded.find(key); it != loaded.end()) {
+  if (auto it = loaded.find(key); it != loaded.end() && it->second->fingerprint() == body_fp) {
     model.use_generated_rhs(it->second, std::move(code.coefficients));
     res.active = true;
     res.library = it->second->library_path();

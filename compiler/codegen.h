@@ -36,17 +36,21 @@ constexpr std::size_t kCodegenMaxTerms = 200000;
 // source: the scratch it writes is the run's own vars, the coefficients it reads the run's own.
 class GeneratedRhs {
  public:
-  GeneratedRhs(void* handle, GeneratedRhsFn fn, std::string path) : handle_(handle), fn_(fn), path_(std::move(path)) {}
+  GeneratedRhs(void* handle, GeneratedRhsFn fn, std::string path, std::string fingerprint)
+      : handle_(handle), fn_(fn), path_(std::move(path)), fingerprint_(std::move(fingerprint)) {}
   ~GeneratedRhs();
   GeneratedRhs(const GeneratedRhs&) = delete;
   GeneratedRhs& operator=(const GeneratedRhs&) = delete;
   GeneratedRhsFn function() const { return fn_; }
   const std::string& library_path() const { return path_; }
+  // The hash of the source it was compiled from (checked again on every reuse in the process).
+  const std::string& fingerprint() const { return fingerprint_; }
 
  private:
   void* handle_;
   GeneratedRhsFn fn_;
   std::string path_;
+  std::string fingerprint_;
 };
 
 struct CodegenResult {
