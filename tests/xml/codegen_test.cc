@@ -553,7 +553,9 @@ TEST(CodegenCli, DefaultIsOnWithTheInterpreterAsFallback) {
   if (!have_c_compiler()) GTEST_SKIP() << "no C compiler (cc) in PATH";
   const std::string cache = fresh_dir("cli_default"), tools = fresh_dir("cli_default_tools");
   const std::string model = std::string(DRILLBOND_SOURCE_DIR) + "/models/single_span_contact.xml";
-  const std::string cc = "DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=" + counting_compiler(tools);
+  // DRILLBOND_CODEGEN=on is the default as if unset (the suite may run with off in its environment).
+  const std::string cc =
+      "DRILLBOND_CODEGEN=on DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=" + counting_compiler(tools);
   auto simulate = [&](const std::string& env, const std::string& extra, const std::string& out, std::string& text) {
     return run_cli(env, "simulate " + model + " --t-end 0.2 --no-plots" + extra + " -o " + fresh_dir(out), text);
   };
@@ -561,17 +563,18 @@ TEST(CodegenCli, DefaultIsOnWithTheInterpreterAsFallback) {
   ASSERT_EQ(simulate(cc, "", "cli_default_on", on), 0) << on;
   EXPECT_NE(on.find("note: codegen: compiled the RHS"), std::string::npos) << on;
   EXPECT_EQ(runs_of(tools), 1);
-  ASSERT_EQ(
-      simulate("DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=false", "", "cli_default_fb", fallback), 0)
+  ASSERT_EQ(simulate("DRILLBOND_CODEGEN=on DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=false", "",
+                     "cli_default_fb", fallback),
+            0)
       << fallback;
   const std::string note = "note: codegen: compiling the RHS with ";
   ASSERT_NE(fallback.find(note), std::string::npos) << fallback;
   EXPECT_EQ(fallback.find(note), fallback.rfind(note)) << "the note once: " << fallback;
   EXPECT_NE(fallback.find("failed (exit 1"), std::string::npos) << fallback;
-  ASSERT_EQ(simulate("DRILLBOND_CODEGEN=off " + cc, "", "cli_default_off", off), 0) << off;
+  ASSERT_EQ(simulate(cc + " DRILLBOND_CODEGEN=off", "", "cli_default_off", off), 0) << off;
   EXPECT_EQ(off.find("note: codegen"), std::string::npos) << off;
   EXPECT_EQ(runs_of(tools), 1);
-  ASSERT_EQ(simulate("DRILLBOND_CODEGEN=off " + cc, " --codegen on", "cli_default_forced", forced), 0) << forced;
+  ASSERT_EQ(simulate(cc + " DRILLBOND_CODEGEN=off", " --codegen on", "cli_default_forced", forced), 0) << forced;
   EXPECT_EQ(forced.find("codegen: compil"), std::string::npos) << "the cached object, no compile: " << forced;
   EXPECT_EQ(runs_of(tools), 1);
   const std::string base = fs::temp_directory_path() / test_prefix();
@@ -595,7 +598,7 @@ TEST(CodegenCli, TwoProcessesShareOneCompile) {
   ::chmod(slow_cc.c_str(), 0755);
   const std::string model = std::string(DRILLBOND_SOURCE_DIR) + "/models/rlc.xml";
   const std::string cmd = "DRILLBOND_CODEGEN_CACHE=" + cache + " DRILLBOND_CODEGEN_CC=" + slow_cc + " " +
-                          DRILLBOND_BINARY_DIR + "/app/drillbond simulate " + model + " --no-plots -o ";
+                          DRILLBOND_BINARY_DIR + "/app/drillbond simulate " + model + " --codegen on --no-plots -o ";
   const std::string log = fs::temp_directory_path() / (test_prefix() + "two");
   const int rc = std::system(
       ("(" + cmd + log + "_a > " + log + "_a.txt 2>&1 & " + cmd + log + "_b > " + log + "_b.txt 2>&1 & wait)").c_str());
