@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
   // generated code (the default: one object for every point); then one 1-thread sweep on the interpreter.
   const auto out = std::filesystem::temp_directory_path() / ("drillbond_bench_sweep_" + std::to_string(::getpid()));
   double sweep_wall[2] = {1e300, 1e300}, sweep_cpu[2] = {0, 0}, interpreted_wall = 0;
-  std::size_t compiles_first = 0, compiles_rest = 0;
+  std::size_t compiles_first = 0, compiles_rest = 0;  // compiler runs during the first sweep / the others
   for (int round = 0; round < 7; ++round) {
     const bool interpreted = round == 6;
     const unsigned threads = interpreted ? 1 : 1 + static_cast<unsigned>(round % 2);
@@ -204,9 +204,11 @@ int main(int argc, char** argv) {
       "sweep of %d cases (best of 3): 1 thread %.3f s wall (%.3f s CPU), 2 threads %.3f s wall (%.3f s CPU): %.2fx\n",
       cases, sweep_wall[0], sweep_cpu[0], sweep_wall[1], sweep_cpu[1], sweep_wall[0] / sweep_wall[1]);
   std::printf("per case in the 1-thread sweep: %.3f ms wall\n", 1e3 * sweep_wall[0] / cases);
-  // Earlier runs of this structure may have filled the cache folder: then even the first sweep compiles nothing.
-  std::printf("generated code: %zu compiler run(s) in the first sweep of %d cases, %zu in the 5 sweeps after it\n",
-              compiles_first, cases, compiles_rest);
+  // The per-case probes above run the first case of the structure (generated code is the default), so the
+  // one compile happens there; 0 when an earlier process left the object in the cache folder.
+  std::printf(
+      "generated code: %zu compiler run(s) in all (every case one structure), %zu in the 6 sweeps of %d cases\n",
+      db::codegen_compiles(), compiles_first + compiles_rest, cases);
   std::printf("per case in a 1-thread sweep on the interpreter (--codegen off, one run): %.3f ms wall\n",
               1e3 * interpreted_wall / cases);
   return 0;
