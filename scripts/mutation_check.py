@@ -29,6 +29,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # mutation in it. The CLI-level suites (app, reliability, plot) are left out: they need the whole
 # program rebuilt per mutant.
 SUITES = {
+    "compiler": ["graph/graph_tests", "xml/codegen_tests", "xml/xml_tests", "sim/sim_tests", "components/component_*_tests"],
     "components": ["components/component_*_tests", "xml/xml_tests"],
     "graph": ["graph/graph_tests", "components/component_*_tests", "sim/sim_tests", "xml/xml_tests"],
     "sim": ["sim/sim_tests", "sim/sim_alloc_tests", "components/component_multi_span_xml_tests", "xml/xml_tests"],
@@ -141,6 +142,18 @@ def test_suites(build, names, jobs, timeout, log):
     return None, "", False
 
 
+def check_list(path, mutations):
+    """Every entry names a file of a library in SUITES whose text contains its 'find' exactly once."""
+    for m in mutations:
+        lib = m["file"].split("/")[0]
+        if lib not in SUITES:
+            sys.exit(f"{path}:{m['line']}: {m['file']} is not under {', '.join(SUITES)}")
+        text = open(os.path.join(REPO, m["file"]), encoding="utf-8").read()
+        count = text.count(m["find"])
+        if count != 1:
+            sys.exit(f"{path}:{m['line']}: 'find' text occurs {count} times in {m['file']} (must be once)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--list", default=os.path.join(REPO, "tests", "mutation", "mutations.txt"))
@@ -149,11 +162,17 @@ def main():
     ap.add_argument("--timeout", type=float, default=300, help="seconds per test executable (default 300)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--skip-baseline", action="store_true", help="do not first check that the unmutated suites pass")
+    ap.add_argument("--check-list", action="store_true",
+                    help="only check that every entry still finds its text once in its file, then exit (ctest runs this)")
     args = ap.parse_args()
 
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
     mutations = [m for m in parse_list(args.list) if args.match in m["file"] or args.match in m["why"]]
+    check_list(args.list, mutations)
+    if args.check_list:
+        print(f"{len(mutations)} mutations: every 'find' text occurs once in its file")
+        return
     build = os.path.abspath(args.build)
     if not os.path.exists(os.path.join(build, "CMakeCache.txt")):
         sys.exit(f"{build} is not a configured build folder: source scripts/configure.sh && "
@@ -164,14 +183,6 @@ def main():
     restore_backup(backup)
     open(log, "w").close()
 
-    for m in mutations:
-        lib = m["file"].split("/")[0]
-        if lib not in SUITES:
-            sys.exit(f"{args.list}:{m['line']}: {m['file']} is not under {', '.join(SUITES)}")
-        text = open(os.path.join(REPO, m["file"]), encoding="utf-8").read()
-        count = text.count(m["find"])
-        if count != 1:
-            sys.exit(f"{args.list}:{m['line']}: 'find' text occurs {count} times in {m['file']} (must be once)")
 
     targets = all_targets(build)
     if not args.skip_baseline:

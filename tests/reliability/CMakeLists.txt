@@ -22,3 +22,10 @@ drillbond_test(reliability_crash_tests SOURCES crash_test.cc reliability_util.cc
 add_dependencies(reliability_crash_tests drillbond)
 drillbond_test(reliability_campbell_tests SOURCES campbell_test.cc reliability_util.cc)
 add_dependencies(reliability_campbell_tests drillbond)
+# The mutation list (tests/mutation/mutations.txt) stays applicable: every entry finds its text once
+# in its file, so a code change that moves a mutated line fails here, not in the hour-long mutation run.
+add_test(NAME mutation_list COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutation_check.py --check-list)
+add_test(NAME mutation_list_refuses_stale_entry COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutation_check.py
+  --check-list --list ${PROJECT_SOURCE_DIR}/tests/mutation/stale_entry.txt)
+set_tests_properties(mutation_list_refuses_stale_entry PROPERTIES
+  PASS_REGULAR_EXPRESSION "stale_entry.txt:1: 'find' text occurs 0 times in compiler/lowering.cc")
