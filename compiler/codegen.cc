@@ -101,15 +101,31 @@ std::string codegen_values(const std::vector<double>& coefs, std::size_t first, 
   return s;
 }
 
-// sum c[k] * src[idx] over a row's terms, left to right as the interpreter sums.
+// +1 or -1 for a unit coefficient, 0 for any other. Unit coefficients are the junction structure's
+// signs, not parameter values: they are written into the code (no load, no product), so they belong
+// to the structure; a parameter that happens to be +-1 only costs one more compile.
+int codegen_unit(double c) { return c == 1.0 ? 1 : c == -1.0 ? -1 : 0; }
+
+// One term: +-src[index] for a unit coefficient, else `coef_ref`*src[index] (the value from c[]). a +
+// (-1)*y is written a - y and (-1)*y as -y: the same values, since negation is exact.
+void codegen_term(std::ostream& os, bool first, double coef, const std::string& coef_ref, char src,
+                  const std::string& index) {
+  const int unit = codegen_unit(coef);
+  if (unit != 0) os << (first ? (unit < 0 ? "-" : "") : (unit < 0 ? " - " : " + ")) << src << "[" << index << "]";
+  else os << (first ? "" : " + ") << coef_ref << "*" << src << "[" << index << "]";
+}
+
+// sum coef * src[idx] over a row's terms, left to right as the interpreter sums.
 void codegen_sum(const CodegenOut& out, const std::vector<CodegenTerm>& terms) {
   if (terms.empty()) {
     out.body << "0.0";
     return;
   }
   for (std::size_t k = 0; k < terms.size(); ++k) {
-    out.body << (k ? " + " : "") << "c[" << out.coefs.size() << "]*" << terms[k].src << "[" << terms[k].idx << "]";
-    out.coefs.push_back(terms[k].coef);
+    const double coef = terms[k].coef;
+    codegen_term(out.body, k == 0, coef, "c[" + std::to_string(out.coefs.size()) + "]", terms[k].src,
+                 std::to_string(terms[k].idx));
+    if (codegen_unit(coef) == 0) out.coefs.push_back(coef);
   }
 }
 
@@ -119,7 +135,8 @@ const char* codegen_dst(char dst) { return dst == 'd' ? "xdot" : "v"; }
 bool codegen_same_shape(const CodegenRow& a, const CodegenRow& b) {
   if (a.dst != b.dst || a.add != b.add || a.terms.size() != b.terms.size()) return false;
   for (std::size_t j = 0; j < a.terms.size(); ++j)
-    if (a.terms[j].src != b.terms[j].src) return false;
+    if (a.terms[j].src != b.terms[j].src || codegen_unit(a.terms[j].coef) != codegen_unit(b.terms[j].coef))
+      return false;
   return true;
 }
 std::vector<std::int64_t> codegen_strides(const CodegenRow& a, const CodegenRow& b) {
@@ -184,20 +201,26 @@ void codegen_rows(const CodegenOut& out, const std::vector<CodegenRow>& rows) {
       out.body << "  " << codegen_dst(row.dst) << "[" << row.target << "] " << (row.add ? "+= " : "= ");
       codegen_sum(out, row.terms);
       out.body << ";";
-      out.comment(row.comment + (row.terms.empty() ? "" : ": " + codegen_values(out.coefs, first, row.terms.size())));
+      out.comment(row.comment +
+                  (out.coefs.size() == first ? "" : ": " + codegen_values(out.coefs, first, out.coefs.size() - first)));
       out.body << "\n";
       continue;
     }
     const std::size_t e = r + groups * period;
-    std::size_t width = 0;  // coefficients per group
-    for (std::size_t q = 0; q < period; ++q) width += rows[r + q].terms.size();
+    std::size_t width = 0;  // coefficients per group (unit ones are in the code)
+    for (std::size_t q = 0; q < period; ++q)
+      for (const auto& t : rows[r + q].terms) width += codegen_unit(t.coef) == 0;
     const std::size_t first = out.coefs.size();
     for (std::size_t k = r; k < e; ++k)
-      for (const auto& t : rows[k].terms) out.coefs.push_back(t.coef);
+      for (const auto& t : rows[k].terms)
+        if (codegen_unit(t.coef) == 0) out.coefs.push_back(t.coef);
     out.body << "  for (long i = 0; i < " << groups << "; ++i) {";
-    out.comment(rows[r].comment + " .. " + rows[e - 1].comment + ": " +
-                codegen_values(out.coefs, first, groups * width) + ", " + std::to_string(width) + " per pass");
-    out.body << "\n    const double* restrict k = c + " << first << " + " << width << "*i;\n";
+    out.comment(
+        rows[r].comment + " .. " + rows[e - 1].comment +
+        (width ? ": " + codegen_values(out.coefs, first, groups * width) + ", " + std::to_string(width) + " per pass"
+               : ""));
+    out.body << "\n";
+    if (width) out.body << "    const double* restrict k = c + " << first << " + " << width << "*i;\n";
     std::size_t offset = 0;
     for (std::size_t q = 0; q < period; ++q) {
       const auto& row = rows[r + q];
@@ -205,10 +228,10 @@ void codegen_rows(const CodegenOut& out, const std::vector<CodegenRow>& rows) {
                << (row.add ? "+= " : "= ");
       for (std::size_t j = 0; j < row.terms.size(); ++j) {
         const auto& t = row.terms[j];
-        out.body << (j ? " + " : "") << "k[" << offset + j << "]*" << t.src << "["
-                 << codegen_affine(t.idx, best_strides[q][j + 1]) << "]";
+        codegen_term(out.body, j == 0, t.coef, "k[" + std::to_string(offset) + "]", t.src,
+                     codegen_affine(t.idx, best_strides[q][j + 1]));
+        offset += codegen_unit(t.coef) == 0;
       }
-      offset += row.terms.size();
       out.body << ";\n";
     }
     out.body << "  }\n";
