@@ -165,20 +165,27 @@ void CompiledProgram::calc_generated_op(RunData& run, std::uint32_t op, double t
                 arg_coefs_.data(), run.law_in.data(), run.law_out.data());
 }
 
-void CompiledProgram::run_lowered(RunData& run, double t, const double* x, double* xdot) const {
+void CompiledProgram::run_steps(RunData& run, double t, const double* x, const std::vector<LowStep>& steps,
+                                const std::vector<LowRow>& row_list, const std::vector<std::uint32_t>& idx_list,
+                                const std::vector<double>& coef_list) const {
   double* v = run.vars.data();
   const LawContext ctx{t, x, run.history.get()};
-  const std::uint32_t* idx = low_idx_.data();
-  const double* coef = low_coef_.data();
-  const LowRow* rows = low_rows_.data();
+  const std::uint32_t* idx = idx_list.data();
+  const double* coef = coef_list.data();
+  const LowRow* rows = row_list.data();
   std::uint32_t r = 0;
-  for (const LowStep& st : low_steps_) {
+  for (const LowStep& st : steps) {
     for (; r < st.row_end; ++r) v[rows[r].target] = row_value(rows[r], idx, coef, x, v);
     if (st.op != kNoOp)
       run_nonlinear(ops_[st.op], run.op_law[st.op], v, ctx, arg_slots_.data(), arg_coefs_.data(), run.law_in.data(),
                     run.law_out.data());
   }
+}
+
+void CompiledProgram::run_lowered(RunData& run, double t, const double* x, double* xdot) const {
+  run_steps(run, t, x, low_steps_, low_rows_, low_idx_, low_coef_);
   if (!xdot) return;
+  const double* v = run.vars.data();
   for (const XdotBlock& b : xd_blocks_) {
     const double* src = b.from_v ? v : x;
     if (b.add) block_rows<true>(b, src, xdot);
@@ -280,18 +287,7 @@ const double* CompiledProgram::calc_slots(RunData& run, double t, const double* 
 }
 
 void CompiledProgram::run_probe_program(RunData& run, double t, const double* x) const {
-  double* v = run.vars.data();
-  const LawContext ctx{t, x, run.history.get()};
-  const std::uint32_t* idx = probe_idx_.data();
-  const double* coef = probe_coef_.data();
-  const LowRow* rows = probe_rows_.data();
-  std::uint32_t r = 0;
-  for (const LowStep& st : probe_steps_) {
-    for (; r < st.row_end; ++r) v[rows[r].target] = row_value(rows[r], idx, coef, x, v);
-    if (st.op != kNoOp)
-      run_nonlinear(ops_[st.op], run.op_law[st.op], v, ctx, arg_slots_.data(), arg_coefs_.data(), run.law_in.data(),
-                    run.law_out.data());
-  }
+  run_steps(run, t, x, probe_steps_, probe_rows_, probe_idx_, probe_coef_);
 }
 
 CompiledProgram::ProbeProgramStats CompiledProgram::probe_program_stats() const {

@@ -339,6 +339,10 @@ class CompiledProgram {
     std::uint32_t row_end, op;
   };
   static constexpr std::uint32_t kNoOp = 0xffffffffu;
+  // What run_lowered and run_probe_program run: steps of rows into run.vars, each followed by its nonlinear op.
+  void run_steps(RunData& run, double t, const double* x, const std::vector<LowStep>& steps,
+                 const std::vector<LowRow>& rows, const std::vector<std::uint32_t>& idx,
+                 const std::vector<double>& coef) const;
   std::vector<LowRow> low_rows_;  // rows into vars
   std::vector<LowStep> low_steps_;
   std::vector<std::uint32_t> low_idx_;
