@@ -68,6 +68,7 @@ std::string run_json(const RunReport& rep, const xml::ModelSpec& spec, const Run
   j["accuracy"] = rep.simulation.accuracy;
   j["max_step"] = rep.simulation.max_step;
   j["events_localized"] = rep.simulation.localize_events;
+  j["rhs"] = rep.generated_rhs ? "generated" : "interpreter";
   j["steps"] = rep.stats.steps;
   j["rhs_evaluations"] = rep.stats.rhs_evaluations;
   j["failed_steps"] = rep.stats.failed_steps;
@@ -192,6 +193,7 @@ RunReport run_model(const xml::ModelSpec& spec, const RunOptions& opt) {
   if (sim.codegen) {
     const auto cg = enable_codegen(model);
     if (!cg.note.empty()) rep.notes.push_back(cg.note);
+    rep.generated_rhs = cg.active;
   }
 
   IntegratorSettings is;

@@ -66,6 +66,7 @@ struct RunReport {
   double final_residual = 0;
   std::string energy_warning;  // set when max_relative_residual > kEnergyAuditWarning
   std::vector<std::string> notes;
+  bool generated_rhs = false;  // the run's RHS was generated code (else the interpreter); run.json `rhs`
   std::map<std::string, double> parameters;
   xml::SimulationSettings simulation;
 };

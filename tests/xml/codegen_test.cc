@@ -586,6 +586,17 @@ TEST(CodegenCli, DefaultIsOnWithTheInterpreterAsFallback) {
     EXPECT_EQ(read_text(base + "cli_default_fb" + c), reference);
     EXPECT_EQ(read_text(base + "cli_default_forced" + c), reference);
   }
+  // run.json says which RHS ran: the same numbers, but a researcher must be able to tell.
+  const auto rhs_of = [&](const std::string& out) {
+    const std::string json = read_text(base + out + "/wob350/run.json");
+    for (const char* v : {"generated", "interpreter"})
+      if (json.find(std::string("\"rhs\": \"") + v + "\"") != std::string::npos) return std::string(v);
+    return std::string("missing");
+  };
+  EXPECT_EQ(rhs_of("cli_default_on"), "generated");
+  EXPECT_EQ(rhs_of("cli_default_fb"), "interpreter");
+  EXPECT_EQ(rhs_of("cli_default_off"), "interpreter");
+  EXPECT_EQ(rhs_of("cli_default_forced"), "generated");
 }
 
 // Two processes compiling one structure into one empty cache at once (as ctest -j2 does): both run the
