@@ -688,6 +688,8 @@ std::vector<std::string> write_codegen_source(const CompiledModel& model, const 
      << "  does not depend on the values, so one compiled object serves every parameter value of this\n"
      << "  structure (every point of a sweep); a value that changes which terms exist (a coefficient that\n"
      << "  becomes 0 is dropped) or a size (a mode count) is another source and another object.\n"
+     << "  Coefficients of exactly +1 or -1 (the junction structure's signs) are not in `c`: they are written\n"
+     << "  as `+ x[i]` / `- v[j]`, part of the structure.\n"
      << "* A line `v[k] = ...` is one row of the lowered program: a slot a nonlinear op reads, as a linear\n"
      << "  combination of states and earlier nonlinear outputs (every linear equation of `drillbond equations`\n"
      << "  substituted in).\n"
